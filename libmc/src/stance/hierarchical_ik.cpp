@@ -93,6 +93,69 @@ double StanceSolver::stability(const std::vector<Contact>& contacts, const ComCo
   return model_.total_mass * 9.81;  // no admissible wrench at all: as bad as unsupported
 }
 
+// A last, strictly lexicographic pass after a failed search: Newton steps on the contact frames
+// (level 0) with stability in their null space, a step kept only when it does not lose the
+// frames. The weighted merit of the search can trade a fraction of a millimetre at a contact
+// for stability; this pass undoes that, so that a failure names the constraint that cannot be
+// met. Returns whether `y` became a valid stance.
+bool StanceSolver::polish(const std::vector<Contact>& contacts, ComConfiguration& y) {
+  const int nv = model_.nv(), nq = model_.nq();
+  VectorXd e0;
+  MatrixXd J0;
+  auto frame_error = [&](const ComConfiguration& x, double& eqp) {
+    eqp = stability(contacts, x);  // evaluates x
+    contact_errors(contacts, e0, J0);
+    double pos = 0, ori = 0;
+    int r = 0;
+    for (const auto& c : contacts) {
+      pos = std::max(pos, e0.segment<3>(r).norm());
+      if (c.type == Contact::Type::kUnilateral) ori = std::max(ori, e0.segment<3>(r + 3).norm());
+      r += c.dim();
+    }
+    return std::max(pos / options_.position_tolerance, ori / options_.orientation_tolerance);  // <= 1: reached
+  };
+  double eqp = 0;
+  double err = frame_error(y, eqp);
+  for (int it = 0; it < 50; ++it) {
+    bool within_limits = true;
+    for (int j = 0; j < nq; ++j) {
+      const Joint& jt = model_.joints[j];
+      if (jt.has_position_limits && (y.q[j] < jt.lower - 1e-9 || y.q[j] > jt.upper + 1e-9)) within_limits = false;
+    }
+    bool clear = true;
+    for (bool env : {false, true})
+      for (const auto& p : collisions(env)) clear = clear && p.distance > 0.5 * options_.collision_distance;
+    if (err <= 1 && eqp <= options_.stability_tolerance && within_limits && clear) return true;
+    evaluate(y);
+    contact_errors(contacts, e0, J0);
+    const MatrixXd J0p = pseudo_inverse(J0, options_.damping);
+    const VectorXd dy_frames = J0p * e0;
+    VectorXd dy = dy_frames;
+    if (eqp > options_.stability_tolerance) {
+      VectorXd grad(nv);
+      for (int i = 0; i < nv; ++i) {
+        VectorXd step = VectorXd::Zero(nv);
+        step[i] = 1e-6;
+        grad[i] = (stability(contacts, moved(y, step)) - eqp) / 1e-6;
+      }
+      const VectorXd row = grad - J0p * (J0 * grad);  // N_0' grad (N_0 is symmetric)
+      if (row.squaredNorm() > 1e-12) dy += row * (-eqp / row.squaredNorm());
+    }
+    // with stability first; when that loses the frames, the frames alone
+    bool improved = false;
+    for (const VectorXd* step : {static_cast<const VectorXd*>(&dy), &dy_frames})
+      for (double alpha = 1.0; alpha >= 1.0 / 64 && !improved; alpha *= 0.5) {
+        const ComConfiguration trial = moved(y, alpha * *step);
+        double trial_eqp = 0;
+        const double trial_err = frame_error(trial, trial_eqp);
+        if (trial_err <= std::max(1.0, err) && (trial_eqp < eqp || trial_err < err))
+          y = trial, err = trial_err, eqp = trial_eqp, improved = true;
+      }
+    if (!improved) return false;
+  }
+  return false;
+}
+
 std::vector<CollisionDistance> StanceSolver::collisions(bool environment) {
   std::vector<CollisionDistance> out;
   if (!collision_) return out;
@@ -306,6 +369,8 @@ StanceResult StanceSolver::solve(const std::vector<Contact>& contacts, const Com
     ++result.iterations;
     ++attempt;
   }
+
+  if (result.status != StanceResult::Status::kOk && polish(contacts, best)) result.status = StanceResult::Status::kOk;
 
   // ----- the answer, with what failed
   result.y = best;

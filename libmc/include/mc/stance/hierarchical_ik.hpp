@@ -92,6 +92,7 @@ class StanceSolver {
   void evaluate(const ComConfiguration& y);
   ComConfiguration moved(const ComConfiguration& y, const Eigen::VectorXd& dy) const;
   double merit(const std::vector<Contact>& contacts, const ComConfiguration& y, const ComConfiguration* reference);
+  bool polish(const std::vector<Contact>& contacts, ComConfiguration& y);
   // Pairs closer than collision_distance at the evaluated configuration (self or environment).
   std::vector<CollisionDistance> collisions(bool environment);
 
