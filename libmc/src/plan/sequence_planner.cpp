@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <chrono>
+#include <cstdio>
 #include <map>
 #include <random>
 
@@ -76,6 +77,18 @@ SequencePlan plan_all_transitions(const Model& model, CollisionChecker* checker,
     return plan;
   }
   auto elapsed = [&] { return std::chrono::duration<double>(Clock::now() - t0).count(); };
+  if (checker) {  // a contact must touch the environment: a sole its surface, a hand its rail
+    for (const auto& set : sequence)
+      for (const auto& c : set) {
+        const bool unilateral = c.type == Contact::Type::kUnilateral;
+        if (!checker->obstacles_near(c.pose.p, unilateral ? 0.005 : 0.05).empty()) continue;
+        char at[64];
+        std::snprintf(at, sizeof(at), "(%.3f, %.3f, %.3f)", c.pose.p.x(), c.pose.p.y(), c.pose.p.z());
+        plan.message =
+            "contact " + c.label + " (" + c.end_effector + " at " + at + ") touches nothing in the environment";
+        return plan;
+      }
+  }
 
   StanceSolver solver(model, options.stance);
   solver.set_collision_checker(checker);
@@ -129,6 +142,7 @@ SequencePlan plan_all_transitions(const Model& model, CollisionChecker* checker,
       paths.push_back(path.path);
       previous = shared.y;
       done = true;
+      if (options.progress) options.progress(k + 1, sequence.size() - 1, transition);
     }
     if (!done) {
       plan.message = "transition " + std::to_string(k) + " " + transition + " failed after " +
@@ -162,7 +176,13 @@ SequencePlan plan_all_transitions(const Model& model, CollisionChecker* checker,
       com_jacobian(model, data);
       force.set_contacts(model, data, holding);
       const auto& fr = force.quasi_static();
-      w.wrenches = fr.wrenches;
+      // wrenches in the order of the waypoint's set (a contact not holding carries none)
+      for (const auto& c : sequence[static_cast<size_t>(w.contact_set)]) {
+        Eigen::VectorXd F = Eigen::VectorXd::Zero(c.dim());
+        for (size_t h = 0; h < holding.size(); ++h)
+          if (holding[h].label == c.label && holding[h].end_effector == c.end_effector) F = fr.wrenches[h];
+        w.wrenches.push_back(F);
+      }
       Eigen::VectorXd p = Eigen::VectorXd::Zero(3 + 4 + model.nq() + f_size);
       const Eigen::Quaterniond q(w.y.base_rotation);
       p.head<3>() = w.y.com;

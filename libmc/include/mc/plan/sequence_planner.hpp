@@ -8,6 +8,7 @@
 // the constraint. The result is timed by a minimum-jerk interpolation of [y, F].
 #pragma once
 
+#include <functional>
 #include <string>
 #include <vector>
 
@@ -29,6 +30,8 @@ struct SequencePlanOptions {
   double joint_velocity = 0.5, joint_acceleration = 2.0;
   double force_rate = 300, force_acceleration = 1500;
   double time_scale = 1.0;
+  // Called after each planned transition (done of total), e.g. to report progress.
+  std::function<void(size_t done, size_t total, const std::string& transition)> progress;
 };
 
 struct PlanWaypoint {
@@ -37,7 +40,7 @@ struct PlanWaypoint {
   int phase = 0;        // index of the path (transition) it belongs to
   ComConfiguration y;
   Configuration config;
-  std::vector<Eigen::VectorXd> wrenches;  // per contact of the holding set, contact frames
+  std::vector<Eigen::VectorXd> wrenches;  // per contact of sequence[contact_set], same order, contact frames
 };
 
 struct SequencePlan {
