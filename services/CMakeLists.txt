@@ -1,4 +1,6 @@
 add_subdirectory(runtime)
+add_subdirectory(convert)
 add_subdirectory(model_publisher)
 add_subdirectory(channel_monitor)
 add_subdirectory(tools)
+add_subdirectory(contact_planner)
