@@ -113,3 +113,22 @@ target_link_libraries(test_libmc_sequence PRIVATE mc_plan mc_sim GTest::gtest_ma
 target_include_directories(test_libmc_sequence PRIVATE libmc support)
 target_compile_definitions(test_libmc_sequence PRIVATE MC_CONFIG_DIR="${MC_CONFIG_DIR}")
 gtest_discover_tests(test_libmc_sequence DISCOVERY_MODE PRE_TEST)
+
+add_library(mc_plan_validator STATIC support/plan_validator.cpp)
+target_include_directories(mc_plan_validator PUBLIC support)
+target_link_libraries(mc_plan_validator PUBLIC mc_plan)
+target_link_libraries(test_libmc_sequence PRIVATE mc_plan_validator)
+
+add_executable(test_contact_planner_udp integration/test_contact_planner_udp.cpp)
+target_link_libraries(test_contact_planner_udp PRIVATE mc_convert mc_plan_validator GTest::gtest_main)
+target_include_directories(test_contact_planner_udp PRIVATE support)
+target_compile_definitions(test_contact_planner_udp PRIVATE MC_CONFIG_DIR="${MC_CONFIG_DIR}"
+  MC_CONTACT_PLANNER="$<TARGET_FILE:contact_planner>" MC_MODEL_PUBLISHER="$<TARGET_FILE:model_publisher>"
+  MC_BULLET_SIM="$<TARGET_FILE:bullet_sim>")
+add_dependencies(test_contact_planner_udp contact_planner model_publisher bullet_sim)
+gtest_discover_tests(test_contact_planner_udp DISCOVERY_MODE PRE_TEST TEST_PREFIX udp. PROPERTIES TIMEOUT 300)
+
+add_executable(test_task_file services/test_task_file.cpp)
+target_link_libraries(test_task_file PRIVATE mc_contact_planner_task GTest::gtest_main)
+target_compile_definitions(test_task_file PRIVATE MC_CONFIG_DIR="${MC_CONFIG_DIR}")
+gtest_discover_tests(test_task_file DISCOVERY_MODE PRE_TEST)

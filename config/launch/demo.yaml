@@ -1,8 +1,10 @@
-description: The pipeline so far - the TORO model, the Bullet simulation of the paper's stairs in real time, and the channel monitor.
+description: The pipeline so far - the TORO model, the Bullet simulation of the paper's stairs in real time, the contact planner, and the channel monitor.
 services:
   - name: model_publisher
     args: [--config, config/services/model_publisher.yaml]
   - name: bullet_sim
     args: [--config, config/services/bullet_sim.yaml]
+  - name: contact_planner
+    args: [--config, config/services/contact_planner.yaml]
   - name: channel_monitor
     args: [--config, config/services/channel_monitor.yaml]

@@ -4,10 +4,12 @@
 
 #include <algorithm>
 #include <chrono>
+#include <functional>
 
 #include "mc/model/kinematics.hpp"
 #include "mc/plan/sequence_planner.hpp"
 #include "model_fixtures.hpp"
+#include "plan_validator.hpp"
 #include "stairs_fixture.hpp"
 
 namespace mc {
@@ -32,51 +34,9 @@ ContactSequence paper_sequence(int steps) {
 }
 
 void validate(const Model& m, CollisionChecker& checker, const SequencePlan& plan) {
-  Data d(m);
-  ForceDistribution fd;
-  for (size_t i = 0; i < plan.waypoints.size(); ++i) {
-    const PlanWaypoint& w = plan.waypoints[i];
-    const ContactSet& set = plan.sequence[static_cast<size_t>(w.contact_set)];
-    forward_kinematics(m, d, w.config);
-    for (const auto& k : set) {
-      const Pose X = frame_pose(m, d, m.frame(k.end_effector));
-      ASSERT_LT((X.p - k.pose.p).norm(), 1e-3) << "waypoint " << i << " " << k.label;
-      if (k.type == Contact::Type::kUnilateral) {
-        ASSERT_LT(log_so3(X.R.transpose() * k.pose.R).norm(), 0.01) << "waypoint " << i;
-      }
-    }
-    for (int j = 0; j < m.nq(); ++j) {
-      ASSERT_GE(w.config.q[j], m.joints[j].lower - 1e-9);
-      ASSERT_LE(w.config.q[j], m.joints[j].upper + 1e-9);
-    }
-    com_jacobian(m, d);
-    fd.set_contacts(m, d, set);
-    const auto& f = fd.quasi_static();
-    ASSERT_LE(f.e_qp, 1e-6) << "waypoint " << i << " " << describe(set);
-    for (size_t c = 0; c < set.size(); ++c) ASSERT_LE(contact_violation(set[c], f.wrenches[c]), 1e-6);
-    for (int j = 0; j < m.nq(); ++j) ASSERT_LE(std::fabs(f.tau[j]), m.joints[j].effort_limit + 1e-6);
-    // collisions: contacts of the set may touch their supports, a hand the rail it takes or
-    // leaves; a free foot may graze 2 mm
-    std::vector<std::pair<int, int>> allowed;
-    for (const auto& s : plan.sequence)
-      for (const auto& k : s) {
-        if (k.type == Contact::Type::kUnilateral &&
-            !std::count_if(set.begin(), set.end(), [&](const Contact& x) { return x.label == k.label; }))
-          continue;
-        for (int o : checker.obstacles_near(k.pose.p, k.type == Contact::Type::kUnilateral ? 0.005 : 0.05))
-          allowed.emplace_back(m.frames[m.frame(k.end_effector)].body, o);
-      }
-    checker.set_allowed(allowed);
-    checker.update(d);
-    for (const auto& hit : checker.close_pairs(0.0)) {
-      const std::string link = m.collisions[hit.shape].link;
-      ASSERT_TRUE((link == "l_foot" || link == "r_foot") && hit.distance > -0.002)
-          << "waypoint " << i << ": " << checker.describe(hit);
-    }
-    if (i > 0) {
-      ASSERT_GE(w.time, plan.waypoints[i - 1].time);
-    }
-  }
+  const testing::PlanCheck check = testing::check_plan(m, checker, plan);
+  EXPECT_EQ(check.error, "");
+  EXPECT_EQ(check.waypoints, plan.waypoints.size());
 }
 
 TEST(SequencePlanner, PaperStairsWithTheHandrail) {
@@ -104,6 +64,30 @@ TEST(SequencePlanner, SameSeedSamePlan) {
   for (size_t i = 0; i < a.waypoints.size(); ++i) EXPECT_EQ(a.waypoints[i].y.q, b.waypoints[i].y.q);
 }
 
+// The validator is not a rubber stamp: each kind of broken waypoint is caught.
+TEST(SequencePlanner, ValidatorCatchesBrokenPlans) {
+  const Model& m = toro();
+  CollisionChecker checker(m, testing::stairs_obstacles(), Configuration::neutral(m));
+  SequencePlanOptions o;
+  o.stance = testing::toro_stance_options();
+  const SequencePlan plan = plan_sequence(m, &checker, paper_sequence(1), testing::crouched_start(m), o);
+  ASSERT_TRUE(plan.ok) << plan.message;
+  ASSERT_EQ(testing::check_plan(m, checker, plan).error, "");
+  auto broken = [&](const std::function<void(PlanWaypoint&)>& edit) {
+    SequencePlan p = plan;
+    edit(p.waypoints[p.waypoints.size() / 2]);
+    return testing::check_plan(m, checker, p).error;
+  };
+  EXPECT_NE(broken([](PlanWaypoint& w) { w.config.base_position.x() += 0.002; }).find("from its contact frame"),
+            std::string::npos);
+  EXPECT_NE(broken([&](PlanWaypoint& w) {
+              w.config.q[m.joint("r_elbow")] = m.joints[m.joint("r_elbow")].upper + 0.01;
+            }).find("out of its limits"),
+            std::string::npos);
+  EXPECT_NE(broken([](PlanWaypoint& w) { w.wrenches[0][2] += 1.0; }).find("static equilibrium"), std::string::npos);
+  EXPECT_NE(broken([](PlanWaypoint& w) { w.wrenches[0][0] += 1e4; }).find("contact model"), std::string::npos);
+}
+
 TEST(SequencePlanner, InfeasibleRequestsFailWithTheTransitionAndTheReason) {
   const Model& m = toro();
   CollisionChecker checker(m, testing::stairs_obstacles(), Configuration::neutral(m));
@@ -128,6 +112,8 @@ TEST(SequencePlanner, InfeasibleRequestsFailWithTheTransitionAndTheReason) {
       build_contact_sequence(initial, {foot_contact("l_sole", "L2", Vec3(0.2, 0.095, 0.3))}, {});
   const SequencePlan b = plan_sequence(m, &checker, air, testing::crouched_start(m), o);
   EXPECT_FALSE(b.ok) << "a foothold in the air was accepted";
+  EXPECT_NE(b.message.find("contact L2 (l_sole at (0.200, 0.095, 0.300)) touches nothing"), std::string::npos)
+      << b.message;
   // a broken sequence
   ContactSequence broken = far;
   broken.erase(broken.begin() + 1);

@@ -1,0 +1,283 @@
+// contact_planner: whole-body multi-contact plans (Sec. V, VI) on LCM.
+//   in:  ROBOT_MODEL, SCENE, EST_ROBOT_STATE, CONTACT_PLAN_REQUEST
+//   out: WHOLE_BODY_PLAN (one per request, also for rejected or failed ones), MC_STATUS
+// Requests are planned one at a time on a worker thread, in arrival order, so the service keeps
+// answering (heartbeat, progress, more requests queued) while it plans. The same seed and the
+// same inputs give the same plan.
+#include <deque>
+#include <future>
+#include <mutex>
+
+#include "mc/contact_plan_request_t.hpp"
+#include "mc/convert/plan.hpp"
+#include "mc/convert/scene.hpp"
+#include "mc/model/urdf_loader.hpp"
+#include "mc/robot_model_t.hpp"
+#include "mc/runtime/service.hpp"
+#include "plan_task.hpp"
+
+namespace {
+
+using mc::rt::Service;
+
+mc::rt::ConfigSchema schema() {
+  mc::rt::ConfigSchema s;
+  s.add("task_dir", std::string("tasks"), "directory of the FROM_SCENE tasks SCENE.yaml, relative to this file");
+  s.add("queue", int64_t{4}, "requests waiting at most; more are refused", 1.0, 1000.0);
+  s.add("max_state_age", 0.0, "[s] refuse to plan from an older EST_ROBOT_STATE; 0 = any age", 0.0);
+  s.add("time_limit", 30.0, "[s] default wall-clock budget of a plan", 0.1, 3600.0);
+  s.add("max_time_limit", 120.0, "[s] a request's time_limit is capped to this", 0.1, 3600.0);
+  s.add("feet.left_frame", std::string("l_sole"), "sole frame of the left foot");
+  s.add("feet.right_frame", std::string("r_sole"), "sole frame of the right foot");
+  s.add("feet.rect_min", std::vector<double>{-0.1, -0.05}, "[m] sole rectangle (x, y), sole frame, eq. (9)");
+  s.add("feet.rect_max", std::vector<double>{0.1, 0.05}, "[m]");
+  s.add("feet.friction_margin", 0.875, "plans assume this fraction of a surface's friction", 0.0, 1.0);
+  s.add("feet.torsional_friction", 0.02, "[m] mu~ of eq. (8)", 0.0);
+  s.add("feet.min_normal_force", 10.0, "[N] f_z^min of eq. (6)", 0.0);
+  s.add("feet.surface_tolerance", 0.005, "[m] a sole this close to a shape stands on it", 0.0);
+  s.add("hands.grasp_tolerance", 0.05, "[m] a hand contact this close to a shape holds it", 0.0);
+  s.add("hands.reach", 0.85, "[m] horizontal reach from the feet to a usable hand candidate", 0.0);
+  s.add("hands.use", true, "use hand candidates where they help");
+  s.add("stance.singular_joints", std::vector<std::string>{"l_knee", "r_knee"}, "joints kept off their zero");
+  s.add("stance.max_restarts", int64_t{8}, "IK restarts with growing perturbations", 0.0, 1000.0);
+  s.add("path.epsilon", 0.05, "[rad] CBiRRT step, eq. (21)", 1e-4, 1.0);
+  s.add("path.null_space", true, "project steps into the null space of J_multi, eq. (22)");
+  s.add("path.time_limit", 5.0, "[s] per path", 0.01);
+  s.add("retries", int64_t{4}, "new IK seeds per failed transition", 0.0, 100.0);
+  s.add("timing.com_velocity", 0.1, "[m/s]", 1e-6);
+  s.add("timing.com_acceleration", 0.5, "[m/s^2]", 1e-6);
+  s.add("timing.hip_velocity", 0.3, "[rad/s]", 1e-6);
+  s.add("timing.hip_acceleration", 1.0, "[rad/s^2]", 1e-6);
+  s.add("timing.joint_velocity", 0.5, "[rad/s]", 1e-6);
+  s.add("timing.joint_acceleration", 2.0, "[rad/s^2]", 1e-6);
+  s.add("timing.force_rate", 300.0, "[N/s]", 1e-6);
+  s.add("timing.force_acceleration", 1500.0, "[N/s^2]", 1e-6);
+  s.add("timing.time_scale", 1.0, "> 1 slows the motion down", 0.01, 100.0);
+  return s;
+}
+
+// What a plan needs, fixed when it is queued: later messages do not change a running plan.
+struct Job {
+  mc::contact_plan_request_t request;
+  std::shared_ptr<const mc::Model> model;
+  std::string model_hash;
+  std::shared_ptr<mc::CollisionChecker> checker;
+  mc::PlanTask task;
+  mc::SequencePlanOptions options;
+};
+
+struct Planner {
+  Service& svc;
+  mc::FootContactOptions feet;
+  mc::SequencePlanOptions options;
+  std::string task_dir;
+  size_t max_queue = 4;
+  double max_state_age = 0, max_time_limit = 120;
+
+  std::shared_ptr<const mc::Model> model;
+  std::string model_hash;
+  mc::scene_t scene;
+  bool has_scene = false;
+  std::shared_ptr<mc::CollisionChecker> checker;  // for `model` in `scene`
+  const mc::rt::Latest<mc::robot_state_t>* state = nullptr;
+
+  std::deque<Job> queue;
+  std::future<mc::SequencePlan> running;
+  Job current;
+  std::mutex progress_mutex;
+  std::string progress;
+  std::string reported_progress;
+
+  explicit Planner(Service& s) : svc(s) {}
+
+  void on_model(const mc::robot_model_t& m) {
+    if (model && m.content_hash == model_hash) return;
+    try {
+      model = std::make_shared<const mc::Model>(mc::load_urdf_string(m.urdf, "ROBOT_MODEL " + m.robot_name));
+    } catch (const std::exception& e) {
+      return svc.report(std::string("ROBOT_MODEL refused: ") + e.what());
+    }
+    model_hash = m.content_hash;
+    checker.reset();
+    svc.log().info("model " + model->name + " (hash " + model_hash + ")");
+    announce();
+  }
+
+  // Says once both the model and the scene are known (tests and operators wait for it).
+  void announce() {
+    if (model && has_scene && !running.valid())
+      svc.set_state(Service::State::kOk, "ready: model " + model->name + ", scene " + scene.name);
+  }
+
+  void on_scene(const mc::scene_t& s) {
+    mc::scene_t copy = s;
+    copy.utime = scene.utime;
+    if (has_scene && copy.getEncodedSize() == scene.getEncodedSize()) {
+      std::vector<uint8_t> a(static_cast<size_t>(copy.getEncodedSize())), b(a.size());
+      copy.encode(a.data(), 0, static_cast<int>(a.size()));
+      scene.encode(b.data(), 0, static_cast<int>(b.size()));
+      if (a == b) return;
+    }
+    scene = s;
+    has_scene = true;
+    checker.reset();
+    svc.log().info("scene " + s.name + " with " + std::to_string(s.num_shapes) + " shapes");
+    announce();
+  }
+
+  mc::whole_body_plan_t answer(const mc::contact_plan_request_t& r, int8_t status, const std::string& message) const {
+    mc::whole_body_plan_t p{};
+    p.utime = mc::rt::wall_utime();
+    p.request_id = r.request_id;
+    p.status = status;
+    p.message = message.substr(0, 4096);
+    if (model) p.robot_name = model->name, p.model_hash = model_hash;
+    return p;
+  }
+
+  void refuse(const mc::contact_plan_request_t& r, const std::string& why) {
+    svc.report("request " + std::to_string(r.request_id) + " refused: " + why);
+    svc.publish(mc::channels::WHOLE_BODY_PLAN, answer(r, mc::whole_body_plan_t::INVALID_REQUEST, why));
+  }
+
+  void on_request(const mc::contact_plan_request_t& r) {
+    if (!model) return refuse(r, "no ROBOT_MODEL received yet");
+    if (!has_scene) return refuse(r, "no SCENE received yet");
+    if (!state->has()) return refuse(r, "no EST_ROBOT_STATE received yet");
+    if (max_state_age > 0 && state->age() > max_state_age)
+      return refuse(r, "EST_ROBOT_STATE is " + std::to_string(state->age()) + " s old");
+    if (const std::string err = mc::convert::check_joints(*model, state->get()); !err.empty())
+      return refuse(r, "EST_ROBOT_STATE: " + err);
+    if (queue.size() >= max_queue)
+      return refuse(r, "busy: " + std::to_string(queue.size()) + " requests are waiting already");
+    if (!checker)
+      checker = std::make_shared<mc::CollisionChecker>(*model, mc::convert::to_obstacles(scene),
+                                                       mc::Configuration::neutral(*model));
+    Job job;
+    job.request = r;
+    job.model = model;
+    job.model_hash = model_hash;
+    job.checker = checker;
+    job.task =
+        mc::make_plan_task(*model, *checker, scene, mc::convert::to_state(*model, state->get()), r, task_dir, feet);
+    if (!job.task.error.empty()) return refuse(r, job.task.error);
+    job.options = options;
+    job.options.stance.seed = job.options.path.seed = static_cast<uint64_t>(r.seed);
+    if (r.time_limit > 0) job.options.time_limit = std::min(r.time_limit, max_time_limit);
+    svc.log().info("request " + std::to_string(r.request_id) + ": " + std::to_string(job.task.sequence.size()) +
+                   " contact sets, seed " + std::to_string(r.seed));
+    queue.push_back(std::move(job));
+    start_next();
+  }
+
+  void start_next() {
+    if (running.valid() || queue.empty()) return;
+    current = std::move(queue.front());
+    queue.pop_front();
+    mc::SequencePlanOptions o = current.options;
+    const int64_t id = current.request.request_id;
+    o.progress = [this, id](size_t done, size_t total, const std::string& transition) {
+      std::lock_guard<std::mutex> lock(progress_mutex);
+      progress = "request " + std::to_string(id) + ": transition " + std::to_string(done) + "/" +
+                 std::to_string(total) + " " + transition + " planned";
+    };
+    const Job* job = &current;
+    running = std::async(std::launch::async, [job, o] {
+      return mc::plan_sequence(*job->model, job->checker.get(), job->task.sequence, job->task.start, o);
+    });
+  }
+
+  // Main thread: progress and finished plans.
+  void poll() {
+    {
+      std::lock_guard<std::mutex> lock(progress_mutex);
+      if (progress != reported_progress) {
+        reported_progress = progress;
+        svc.set_state(svc.state(), progress);
+      }
+    }
+    if (!running.valid() || running.wait_for(std::chrono::seconds(0)) != std::future_status::ready) return;
+    const mc::SequencePlan plan = running.get();
+    mc::whole_body_plan_t msg = mc::convert::to_msg(*current.model, plan);
+    msg.utime = mc::rt::wall_utime();
+    msg.request_id = current.request.request_id;
+    msg.model_hash = current.model_hash;
+    const std::string id = "request " + std::to_string(current.request.request_id);
+    if (plan.ok) {
+      char buf[160];
+      std::snprintf(buf, sizeof(buf), "%s planned: %d waypoints, %.2f s of motion, in %.2f s", id.c_str(),
+                    msg.num_waypoints, plan.duration, plan.planning_time);
+      svc.set_state(Service::State::kOk, buf);
+      svc.log().info(buf);
+    } else {
+      if (plan.message.find("out of time") != std::string::npos) msg.status = mc::whole_body_plan_t::TIMEOUT;
+      svc.report(id + " failed: " + plan.message);
+    }
+    svc.publish(mc::channels::WHOLE_BODY_PLAN, msg);
+    start_next();
+  }
+};
+
+int run(Service& svc) {
+  const auto& cfg = svc.config();
+  Planner p(svc);
+  p.task_dir = cfg.path("task_dir");
+  p.max_queue = static_cast<size_t>(cfg.get<int64_t>("queue"));
+  p.max_state_age = cfg.get<double>("max_state_age");
+  p.max_time_limit = cfg.get<double>("max_time_limit");
+  auto vec2 = [&](const std::string& key) {
+    const auto& v = cfg.get<std::vector<double>>(key);
+    if (v.size() != 2) throw std::runtime_error("config key '" + key + "' needs 2 numbers");
+    return Eigen::Vector2d(v[0], v[1]);
+  };
+  p.feet.left_frame = cfg.get<std::string>("feet.left_frame");
+  p.feet.right_frame = cfg.get<std::string>("feet.right_frame");
+  p.feet.rect_min = vec2("feet.rect_min");
+  p.feet.rect_max = vec2("feet.rect_max");
+  if ((p.feet.rect_min.array() >= p.feet.rect_max.array()).any())
+    throw std::runtime_error("config keys feet.rect_min/rect_max: an empty rectangle");
+  p.feet.friction_margin = cfg.get<double>("feet.friction_margin");
+  p.feet.torsional_friction = cfg.get<double>("feet.torsional_friction");
+  p.feet.min_normal_force = cfg.get<double>("feet.min_normal_force");
+  p.feet.surface_tolerance = cfg.get<double>("feet.surface_tolerance");
+  p.feet.grasp_tolerance = cfg.get<double>("hands.grasp_tolerance");
+  p.feet.sequence.hand_reach = cfg.get<double>("hands.reach");
+  p.feet.sequence.use_hands = cfg.get<bool>("hands.use");
+  mc::SequencePlanOptions& o = p.options;
+  o.stance.singular_joints = cfg.get<std::vector<std::string>>("stance.singular_joints");
+  o.stance.max_restarts = static_cast<int>(cfg.get<int64_t>("stance.max_restarts"));
+  o.path.step = cfg.get<double>("path.epsilon");
+  o.path.use_null_space = cfg.get<bool>("path.null_space");
+  o.path.time_limit = cfg.get<double>("path.time_limit");
+  o.retries = static_cast<int>(cfg.get<int64_t>("retries"));
+  o.time_limit = cfg.get<double>("time_limit");
+  o.com_velocity = cfg.get<double>("timing.com_velocity");
+  o.com_acceleration = cfg.get<double>("timing.com_acceleration");
+  o.hip_velocity = cfg.get<double>("timing.hip_velocity");
+  o.hip_acceleration = cfg.get<double>("timing.hip_acceleration");
+  o.joint_velocity = cfg.get<double>("timing.joint_velocity");
+  o.joint_acceleration = cfg.get<double>("timing.joint_acceleration");
+  o.force_rate = cfg.get<double>("timing.force_rate");
+  o.force_acceleration = cfg.get<double>("timing.force_acceleration");
+  o.time_scale = cfg.get<double>("timing.time_scale");
+
+  svc.subscribe<mc::robot_model_t>(mc::channels::ROBOT_MODEL,
+                                   [&](const mc::robot_model_t& m, const mc::rt::Received&) { p.on_model(m); });
+  svc.subscribe<mc::scene_t>(mc::channels::SCENE,
+                             [&](const mc::scene_t& s, const mc::rt::Received&) { p.on_scene(s); });
+  p.state = &svc.keep_latest<mc::robot_state_t>(mc::channels::EST_ROBOT_STATE);
+  svc.subscribe<mc::contact_plan_request_t>(
+      mc::channels::CONTACT_PLAN_REQUEST,
+      [&](const mc::contact_plan_request_t& r, const mc::rt::Received&) { p.on_request(r); });
+  svc.every(0.02, [&] { p.poll(); });
+  const int rc = svc.run();
+  if (p.running.valid()) p.running.wait();  // bounded by the plan's time limit
+  return rc;
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  return mc::rt::run_service({"contact_planner", "Whole-body multi-contact plans through contact sequences."}, schema(),
+                             argc, argv, run);
+}

@@ -1,0 +1,52 @@
+// Task files of the contact planner: the shipped ones load, bad ones name the file and entry.
+#include <gtest/gtest.h>
+
+#include "task_file.hpp"
+
+namespace mc {
+namespace {
+
+std::string error_of(const std::string& yaml) {
+  try {
+    parse_task(yaml, "t.yaml");
+  } catch (const TaskError& e) {
+    return e.what();
+  }
+  return "";
+}
+
+TEST(TaskFile, ShippedTasksLoad) {
+  for (const char* name : {"stairs_paper", "stairs_building"}) {
+    const Task t = load_task(std::string(MC_CONFIG_DIR) + "/tasks/" + name + ".yaml");
+    EXPECT_EQ(t.scene, name);
+    EXPECT_EQ(t.footsteps.size(), 6u);
+    EXPECT_TRUE(t.footsteps[0].left);
+    ASSERT_EQ(t.hands.size(), 1u);
+    EXPECT_EQ(t.hands[0].along, "handrail");
+    EXPECT_EQ(t.hands[0].x.size(), 3u);
+  }
+}
+
+TEST(TaskFile, BadEntriesNameFileAndEntry) {
+  const std::string ok_step = "footsteps: [{foot: left, position: [0, 0, 0]}]\n";
+  EXPECT_NE(error_of("scene: s\nfootsteps: [{foot: middle, position: [0, 0, 0]}]")
+                .find("t.yaml: footsteps[0]: foot must be left or right, not 'middle'"),
+            std::string::npos);
+  EXPECT_NE(error_of("scene: s\nfootsteps: [{foot: left, position: [0, 0]}]").find("footsteps[0].position"),
+            std::string::npos);
+  EXPECT_NE(error_of("scene: s\nfootsteps: [{foot: left, position: [0, a, 0]}]").find("'a' is not a number"),
+            std::string::npos);
+  EXPECT_NE(error_of("scene: s\nfootsteps: [{foot: left, position: [0, 0, 0], yow: 1}]").find("unknown key 'yow'"),
+            std::string::npos);
+  EXPECT_NE(error_of("scene: s\nfootsteps: []").find("footsteps: expected a non-empty list"), std::string::npos);
+  EXPECT_NE(error_of(ok_step).find("'scene' is missing"), std::string::npos);
+  EXPECT_NE(error_of("scene: s\n" + ok_step + "hands: [{end_effector: l_grasp, x: [0.1]}]").find("hands[0]"),
+            std::string::npos);
+  EXPECT_NE(error_of("scene: [").find("t.yaml"), std::string::npos);
+  EXPECT_NE(error_of("scene: s\n" + ok_step + "extra: 1").find("unknown key 'extra'"), std::string::npos);
+  EXPECT_EQ(error_of("scene: s\n" + ok_step), "");
+  EXPECT_THROW(load_task("/nonexistent/task.yaml"), TaskError);
+}
+
+}  // namespace
+}  // namespace mc
