@@ -3,6 +3,8 @@
 #include "mc/model/com_coordinates.hpp"
 #include "mc/model/kinematics.hpp"
 
+#include <stdexcept>
+
 namespace mc {
 
 const char* to_string(ForceDistributionResult::Status s) {
@@ -49,6 +51,11 @@ void ForceDistribution::set_contacts(const Model& model, const Data& data, const
   for (size_t i = 0; i < contacts.size(); ++i) result_.wrenches[i].resize(contacts[i].dim());
   result_.tau.resize(model.nq());
   build_inequalities();
+}
+
+void ForceDistribution::scale_weights(const Eigen::VectorXd& factors) {
+  if (factors.size() != qp_.H.rows()) throw std::invalid_argument("scale_weights: one factor per variable");
+  qp_.H.diagonal().array() *= factors.array();
 }
 
 void ForceDistribution::build_inequalities() {

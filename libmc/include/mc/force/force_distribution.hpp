@@ -60,6 +60,8 @@ class ForceDistribution {
   // forward_kinematics and com_jacobian of the configuration. Each contact's wrench axes are
   // those of its end-effector frame as the robot holds it.
   void set_contacts(const Model& model, const Data& data, const std::vector<Contact>& contacts);
+  // Scales Q of eq. (25) per variable (after set_contacts; one factor per wrench component).
+  void scale_weights(const Eigen::VectorXd& factors);
 
   // Solves (25)-(27) for the required base wrench w. desired: F_d stacked (empty: zero);
   // tau_offset: torques added to -J_l' F before the limits (empty: zero).
