@@ -42,3 +42,8 @@ target_link_libraries(mc_cbirrt PUBLIC mc_force mc_collision PRIVATE ${OMPL_LIBR
 add_library(mc_plan src/plan/contact_sequence.cpp src/plan/min_jerk.cpp src/plan/sequence_planner.cpp)
 target_include_directories(mc_plan PUBLIC include)
 target_link_libraries(mc_plan PUBLIC mc_stance mc_cbirrt)
+
+# Multi-contact balancing (Sec. VI, eqs. 23-28) and plan references.
+add_library(mc_control src/control/balance_controller.cpp src/control/plan_reference.cpp src/control/plan_follower.cpp)
+target_include_directories(mc_control PUBLIC include)
+target_link_libraries(mc_control PUBLIC mc_force mc_plan)

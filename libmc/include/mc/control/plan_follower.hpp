@@ -1,0 +1,40 @@
+// Following a plan in time: the reference of each tick and the grasp events the hands need
+// (the gripper closes when a bilateral contact becomes a balancing one and opens when it
+// leaves), and a safe hold that freezes plan time.
+#pragma once
+
+#include <string>
+#include <vector>
+
+#include "mc/control/plan_reference.hpp"
+
+namespace mc {
+
+struct GraspEvent {
+  bool grasp = true;  // false: release
+  std::string end_effector, label;
+};
+
+class PlanFollower {
+ public:
+  PlanFollower(const Model& model, SequencePlan plan) : reference_(model, std::move(plan)) {}
+
+  // Advances plan time by dt (not while holding) and returns the reference; `events` receives
+  // the grasps and releases due at this tick.
+  const PlanReference::Sample& tick(double dt, std::vector<GraspEvent>& events);
+
+  void hold(bool on) { holding_ = on; }
+  bool holding() const { return holding_; }
+  double time() const { return time_; }
+  bool finished() const { return time_ >= reference_.duration(); }
+  const PlanReference& reference() const { return reference_; }
+
+ private:
+  PlanReference reference_;
+  double time_ = 0;
+  bool holding_ = false;
+  bool started_ = false;
+  std::vector<std::string> grasped_;  // labels of bilateral contacts held now
+};
+
+}  // namespace mc

@@ -1,0 +1,47 @@
+// The controller's reference along a timed whole-body plan (Sec. VI): between consecutive
+// waypoints every coordinate of [y, F] follows the minimum-jerk profile
+//   s(tau) = 10 tau^3 - 15 tau^4 + 6 tau^5,  tau = (t - t_i) / (t_i+1 - t_i)
+// (the hip orientation along the geodesic), which is how the planner timed them.
+//
+// Roles: during the segment into waypoint i+1 the balancing set is the set of the phase of
+// i+1; a contact present at only one end of the segment has its load ramped (s in, 1 - s out)
+// together with its desired wrench, so contacts are made and broken without jerks. Every other
+// end effector of the sequence is an interaction end effector following the poses of the
+// plan's configurations. A last segment at rest after the plan's final waypoint loads the
+// sequence's final set (the planner ends on the stance it shares with the set before).
+#pragma once
+
+#include <map>
+
+#include "mc/control/balance_controller.hpp"
+#include "mc/plan/sequence_planner.hpp"
+
+namespace mc {
+
+class PlanReference {
+ public:
+  static constexpr double kLoadRate = 300;  // [N/s] peak load rate of the final set's ramp-in
+
+  PlanReference(const Model& model, SequencePlan plan);
+
+  double duration() const { return plan_.waypoints.empty() ? 0.0 : plan_.waypoints.back().time; }
+  const SequencePlan& plan() const { return plan_; }
+
+  struct Sample {
+    BalanceReference reference;
+    int segment = 0;      // index of the waypoint the segment starts at
+    int phase = 0;        // of the plan
+    int contact_set = 0;  // balancing set (index into the sequence)
+  };
+  // The reference at plan time t (clamped to [0, duration]).
+  const Sample& sample(double t);
+
+ private:
+  const Model& model_;
+  SequencePlan plan_;
+  std::vector<std::string> end_effectors_;  // every end effector of the sequence
+  std::vector<std::vector<Pose>> ee_pose_;  // per waypoint, per end effector
+  Sample sample_;
+};
+
+}  // namespace mc
