@@ -132,3 +132,20 @@ add_executable(test_task_file services/test_task_file.cpp)
 target_link_libraries(test_task_file PRIVATE mc_contact_planner_task GTest::gtest_main)
 target_compile_definitions(test_task_file PRIVATE MC_CONFIG_DIR="${MC_CONFIG_DIR}")
 gtest_discover_tests(test_task_file DISCOVERY_MODE PRE_TEST)
+
+# Control: the balancing controller around the simulation, in one process.
+add_executable(test_control control/test_balance_closed_loop.cpp)
+target_link_libraries(test_control PRIVATE mc_control mc_sim GTest::gtest_main)
+target_include_directories(test_control PRIVATE support)
+target_include_directories(test_control PRIVATE control)
+target_compile_definitions(test_control PRIVATE MC_CONFIG_DIR="${MC_CONFIG_DIR}")
+gtest_discover_tests(test_control DISCOVERY_MODE PRE_TEST PROPERTIES TIMEOUT 300)
+
+add_executable(test_whole_body_ctrl_udp integration/test_whole_body_ctrl_udp.cpp)
+target_link_libraries(test_whole_body_ctrl_udp PRIVATE mc_lcmtypes GTest::gtest_main)
+target_include_directories(test_whole_body_ctrl_udp PRIVATE support)
+target_compile_definitions(test_whole_body_ctrl_udp PRIVATE MC_CONFIG_DIR="${MC_CONFIG_DIR}"
+  MC_WHOLE_BODY_CTRL="$<TARGET_FILE:whole_body_ctrl>" MC_MODEL_PUBLISHER="$<TARGET_FILE:model_publisher>"
+  MC_BULLET_SIM="$<TARGET_FILE:bullet_sim>")
+add_dependencies(test_whole_body_ctrl_udp whole_body_ctrl model_publisher bullet_sim)
+gtest_discover_tests(test_whole_body_ctrl_udp DISCOVERY_MODE PRE_TEST TEST_PREFIX udp. PROPERTIES TIMEOUT 300)

@@ -1,4 +1,4 @@
-description: The pipeline so far - the TORO model, the Bullet simulation of the paper's stairs in real time, the contact planner, and the channel monitor.
+description: The pipeline so far - the TORO model, the Bullet simulation of the paper's stairs in real time, the contact planner, the balancing controller, and the channel monitor.
 services:
   - name: model_publisher
     args: [--config, config/services/model_publisher.yaml]
@@ -6,5 +6,7 @@ services:
     args: [--config, config/services/bullet_sim.yaml]
   - name: contact_planner
     args: [--config, config/services/contact_planner.yaml]
+  - name: whole_body_ctrl
+    args: [--config, config/services/whole_body_ctrl.yaml]
   - name: channel_monitor
     args: [--config, config/services/channel_monitor.yaml]

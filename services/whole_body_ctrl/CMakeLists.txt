@@ -1,0 +1,2 @@
+add_executable(whole_body_ctrl main.cpp)
+target_link_libraries(whole_body_ctrl PRIVATE mc_control mc_convert mc_runtime)

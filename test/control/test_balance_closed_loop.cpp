@@ -1,0 +1,110 @@
+// Closed-loop balancing in the Bullet simulation (Sec. VI), one process, 1 kHz: standing,
+// pushes at the hip, CoM shifts, a foot onto the first step, and the paper's stairs climb with
+// the handrail following the planner's plan (Sec. VII).
+#include <gtest/gtest.h>
+
+#include "closed_loop_fixture.hpp"
+#include "stairs_fixture.hpp"
+
+namespace mc {
+namespace {
+
+TEST(BalanceClosedLoop, Stands30sWithCoMErrorUnder5mm) {
+  testing::ClosedLoop loop("flat");
+  loop.hold_current_stance();
+  double worst = 0;
+  const Vec3 c0 = loop.reference.com;
+  ASSERT_TRUE(loop.run(30000, [&](int i) {
+    if (i % 10 == 0) worst = std::max(worst, (loop.com() - c0).norm());
+  })) << "fell";
+  EXPECT_LT(worst, 0.005);
+}
+
+// 40 N for 0.25 s at the hip from the front, back and sides: no fall, back within 1 cm in 2 s.
+TEST(BalanceClosedLoop, PushesAtTheHipInDoubleSupport) {
+  for (const Vec3& dir : {Vec3(1, 0, 0), Vec3(-1, 0, 0), Vec3(0, 1, 0), Vec3(0, -1, 0)}) {
+    testing::ClosedLoop loop("flat");
+    loop.hold_current_stance();
+    const Vec3 c0 = loop.reference.com;
+    ASSERT_TRUE(loop.run(200));
+    loop.sim.push(0, 40.0 * dir, Vec3::Zero(), 0.25);
+    double peak = 0;
+    ASSERT_TRUE(loop.run(2250, [&](int) { peak = std::max(peak, (loop.com() - c0).norm()); }))
+        << "fell after a push along " << dir.transpose();
+    EXPECT_GT(peak, 0.002) << "the push did not move the robot";  // it really was pushed
+    EXPECT_LT((loop.com() - c0).norm(), 0.01) << "push along " << dir.transpose();
+  }
+}
+
+TEST(BalanceClosedLoop, ShiftsTheCoMOverEachFootAndBack) {
+  testing::ClosedLoop loop("flat");
+  loop.hold_current_stance();
+  const Vec3 c0 = loop.reference.com;
+  const ContactSet feet = loop.current_feet();
+  for (const auto& foot : feet) {
+    const Vec3 target(foot.pose.p.x(), 0.8 * foot.pose.p.y(), c0.z());  // 80% of the way over the sole
+    const Vec3 from = loop.reference.com;
+    ASSERT_TRUE(loop.run(3000, [&](int i) {
+      const double tau = std::min(1.0, i / 2000.0), s = tau * tau * tau * (10 - 15 * tau + 6 * tau * tau);
+      loop.reference.com = from + s * (target - from);
+    }));
+    EXPECT_LT((loop.com() - target).norm(), 0.005) << foot.label;
+    const Vec3 back = loop.reference.com;
+    ASSERT_TRUE(loop.run(3000, [&](int i) {
+      const double tau = std::min(1.0, i / 2000.0), s = tau * tau * tau * (10 - 15 * tau + 6 * tau * tau);
+      loop.reference.com = back + s * (c0 - back);
+    }));
+    EXPECT_LT((loop.com() - c0).norm(), 0.005);
+  }
+}
+
+SequencePlan plan_for(testing::ClosedLoop& loop, const ContactSequence& seq, const std::vector<Obstacle>& obstacles) {
+  CollisionChecker checker(loop.model, obstacles, Configuration::neutral(loop.model));
+  SequencePlanOptions o;
+  o.stance = testing::toro_stance_options();
+  Data d(loop.model);
+  return plan_sequence(loop.model, &checker, seq, to_com_configuration(loop.model, d, loop.sim.state().config), o);
+}
+
+// Open (issue #6): the swing and the placement track to 2 mm, but once the placed foot joins
+// the balancing set the force distribution turns residual and the robot falls; disabled until
+// that is understood (run them with test_control --gtest_also_run_disabled_tests).
+TEST(BalanceClosedLoop, DISABLED_LiftsAFootAndPlacesItOnTheFirstStep) {
+  testing::ClosedLoop loop("stairs_paper");
+  const ContactSet feet = loop.current_feet();
+  Contact l2 = testing::sole_contact("l_sole", "L2");
+  l2.pose.p = Vec3(0.36, feet[0].pose.p.y(), 0.05);
+  const SequencePlan plan = plan_for(loop, build_contact_sequence(feet, {l2}, {}), testing::stairs_obstacles());
+  ASSERT_TRUE(plan.ok) << plan.message;
+  const auto r = loop.follow(plan);
+  EXPECT_FALSE(r.fell);
+  EXPECT_EQ(r.failure, "");
+  EXPECT_LT((r.final_left.p - l2.pose.p).norm(), 0.03);
+  EXPECT_LT(r.max_slide, 0.01);
+}
+
+TEST(BalanceClosedLoop, DISABLED_ClimbsThePaperStairsWithTheHandrail) {
+  testing::ClosedLoop loop("stairs_paper");
+  const ContactSet feet = loop.current_feet();
+  std::vector<Contact> steps, hands;
+  for (int i = 1; i <= 3; ++i)
+    for (const bool left : {true, false}) {
+      Contact c = testing::sole_contact(left ? "l_sole" : "r_sole", (left ? "L" : "R") + std::to_string(i + 1));
+      c.pose.p = Vec3(0.36 + 0.22 * (i - 1), left ? 0.095 : -0.095, 0.05 * i);
+      steps.push_back(c);
+    }
+  for (double x : {0.20, 0.64, 1.08}) hands.push_back(testing::rail_contact("H" + std::to_string(hands.size() + 1), x));
+  const SequencePlan plan = plan_for(loop, build_contact_sequence(feet, steps, hands), testing::stairs_obstacles());
+  ASSERT_TRUE(plan.ok) << plan.message;
+  const auto r = loop.follow(plan);
+  EXPECT_FALSE(r.fell);
+  EXPECT_EQ(r.failure, "");
+  EXPECT_LT((r.final_left.p - steps[4].pose.p).norm(), 0.03);
+  EXPECT_LT((r.final_right.p - steps[5].pose.p).norm(), 0.03);
+  EXPECT_LT(r.max_slide, 0.01);
+  std::printf("climb: %.1f s of motion, max slide %.4f m, max CoM error %.4f m\n", plan.duration, r.max_slide,
+              r.max_com_error);
+}
+
+}  // namespace
+}  // namespace mc

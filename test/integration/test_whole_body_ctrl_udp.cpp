@@ -1,0 +1,109 @@
+// whole_body_ctrl closing the loop with bullet_sim over UDP multicast, in lockstep (the
+// simulator advances one tick per ROBOT_COMMAND, the controller answers every state): the
+// robot balances on flat ground and recovers from a 40 N push at the hip.
+#include <gtest/gtest.h>
+#include <lcm/lcm-cpp.hpp>
+
+#include <chrono>
+#include <fstream>
+#include <functional>
+
+#include "child_process.hpp"
+#include "mc/channels.hpp"
+#include "mc/controller_status_t.hpp"
+#include "mc/robot_state_t.hpp"
+#include "mc/sim_command_t.hpp"
+
+namespace {
+
+using Clock = std::chrono::steady_clock;
+using mc::testing::ChildProcess;
+
+std::string write(const std::string& name, const std::string& text) {
+  const std::string path = "/tmp/mc_wbc_" + name + "_" + std::to_string(getpid()) + ".yaml";
+  std::ofstream(path) << text;
+  return path;
+}
+
+struct Client {
+  lcm::LCM lcm;
+  mc::controller_status_t status{};
+  int statuses = 0;
+  mc::robot_state_t state{};
+  double max_com_error = 0;
+  explicit Client(const std::string& url) : lcm(url) {
+    lcm.subscribeFunction<mc::controller_status_t, Client*>(
+        mc::channels::CONTROLLER_STATUS,
+        [](const lcm::ReceiveBuffer*, const std::string&, const mc::controller_status_t* s, Client* c) {
+          c->status = *s;
+          ++c->statuses;
+        },
+        this);
+    lcm.subscribeFunction<mc::robot_state_t, Client*>(
+        mc::channels::EST_ROBOT_STATE,
+        [](const lcm::ReceiveBuffer*, const std::string&, const mc::robot_state_t* s, Client* c) { c->state = *s; },
+        this);
+  }
+  bool wait(const std::function<bool()>& pred, double timeout) {
+    const auto end = Clock::now() + std::chrono::duration<double>(timeout);
+    while (!pred() && Clock::now() < end) lcm.handleTimeout(10);
+    return pred();
+  }
+  double com_error() const {
+    return std::sqrt(status.com_error[0] * status.com_error[0] + status.com_error[1] * status.com_error[1] +
+                     status.com_error[2] * status.com_error[2]);
+  }
+};
+
+TEST(WholeBodyCtrlUdp, BalancesInClosedLoopAndRecoversFromAPush) {
+  const std::string url = "udpm://239.255.76.67:7781?ttl=0";
+  Client client(url);
+  const std::string urdf = std::string(MC_CONFIG_DIR) + "/robots/toro/toro.urdf";
+  ChildProcess ctrl(
+      {MC_WHOLE_BODY_CTRL, "--lcm-url", url, "--config", write("ctrl", "status_every: 10\nmax_state_age: 0.005\n")});
+  ChildProcess models(
+      {MC_MODEL_PUBLISHER, "--lcm-url", url, "--config", write("models", "urdf: " + urdf + "\nrate: 5\n")});
+  ChildProcess sim({MC_BULLET_SIM, "--lcm-url", url, "--config",
+                    write("sim", "urdf: " + urdf + "\nscene: " + MC_CONFIG_DIR +
+                                     "/scenes/flat.yaml\nmode: lockstep\ncommand_timeout: 1.0\n")});
+  // start the loop once the controller has the model: a RESET publishes the first state
+  mc::sim_command_t reset{};
+  reset.command = mc::sim_command_t::RESET;
+  reset.base_pose.orientation[0] = 1;
+  bool running = false;
+  for (int attempt = 0; attempt < 20 && !running; ++attempt) {
+    client.lcm.publish(mc::channels::SIM_COMMAND, &reset);
+    running = client.wait([&] { return client.statuses > 0; }, 0.5);
+  }
+  ASSERT_TRUE(running) << "the loop did not start";
+  // 3 s of simulated time standing
+  ASSERT_TRUE(client.wait([&] { return client.state.utime >= 3000000; }, 120)) << client.state.utime;
+  EXPECT_EQ(client.status.mode, mc::controller_status_t::BALANCING) << client.status.message;
+  EXPECT_LT(client.com_error(), 0.005);
+  EXPECT_GT(client.state.base_pose.position[2], 0.9);
+  EXPECT_GT(client.status.compute_time, 0.0);
+  EXPECT_EQ(client.status.num_contacts, 2);
+  // a 40 N push at the hip from behind for 0.25 s
+  mc::sim_command_t push{};
+  push.command = mc::sim_command_t::PUSH;
+  push.link = "pelvis";
+  push.wrench.force[0] = 40;
+  push.duration = 0.25;
+  push.base_pose.orientation[0] = 1;
+  client.lcm.publish(mc::channels::SIM_COMMAND, &push);
+  double peak = 0;
+  const int64_t t_push = client.state.utime;
+  ASSERT_TRUE(client.wait(
+      [&] {
+        peak = std::max(peak, client.com_error());
+        return client.state.utime >= t_push + 2250000;
+      },
+      120));
+  EXPECT_GT(peak, 0.002) << "the push did not move the robot";
+  EXPECT_LT(client.com_error(), 0.01);
+  EXPECT_GT(client.state.base_pose.position[2], 0.9) << "fell";
+  EXPECT_EQ(client.status.mode, mc::controller_status_t::BALANCING) << client.status.message;
+  EXPECT_EQ(ctrl.stop(), 0);
+}
+
+}  // namespace
