@@ -39,6 +39,8 @@ mc::rt::ConfigSchema schema() {
   s.add("hands.reach", 0.85, "[m] horizontal reach from the feet to a usable hand candidate", 0.0);
   s.add("hands.use", true, "use hand candidates where they help");
   s.add("stance.singular_joints", std::vector<std::string>{"l_knee", "r_knee"}, "joints kept off their zero");
+  s.add("stance.cop_margin", std::vector<double>{0.03, 0.015},
+        "[m] (x, y) stances keep each sole's centre of pressure this far inside it", 0.0);
   s.add("stance.max_restarts", int64_t{8}, "IK restarts with growing perturbations", 0.0, 1000.0);
   s.add("path.epsilon", 0.05, "[rad] CBiRRT step, eq. (21)", 1e-4, 1.0);
   s.add("path.null_space", true, "project steps into the null space of J_multi, eq. (22)");
@@ -246,6 +248,7 @@ int run(Service& svc) {
   mc::SequencePlanOptions& o = p.options;
   o.stance.singular_joints = cfg.get<std::vector<std::string>>("stance.singular_joints");
   o.stance.max_restarts = static_cast<int>(cfg.get<int64_t>("stance.max_restarts"));
+  o.cop_margin = vec2("stance.cop_margin");
   o.path.step = cfg.get<double>("path.epsilon");
   o.path.use_null_space = cfg.get<bool>("path.null_space");
   o.path.time_limit = cfg.get<double>("path.time_limit");

@@ -27,8 +27,8 @@ mc::rt::ConfigSchema schema() {
   mc::rt::ConfigSchema s;
   s.add("feet", std::vector<std::string>{"l_sole", "r_sole"}, "sole frames balancing when no plan runs");
   s.add("foot.friction", 0.7, "mu of the feet when balancing without a plan", 0.0);
-  s.add("foot.rect_min", std::vector<double>{-0.07, -0.035}, "[m] CoP bounds in the sole frame, eq. (9)");
-  s.add("foot.rect_max", std::vector<double>{0.07, 0.035}, "[m]");
+  s.add("foot.rect_min", std::vector<double>{-0.09, -0.045}, "[m] CoP bounds in the sole frame, eq. (9)");
+  s.add("foot.rect_max", std::vector<double>{0.09, 0.045}, "[m]");
   s.add("grasp_target", std::string("handrail"), "scene shape the hands grasp");
   s.add("max_state_age", 0.005, "[s] older state (by its utime against the previous one) -> DAMPING", 1e-4);
   s.add("damping", 5.0, "[N m s/rad] of DAMPING", 0.0);

@@ -19,9 +19,6 @@ inline Contact sole_contact(const std::string& ee, const std::string& label) {
   Contact c;
   c.end_effector = ee, c.label = label;
   c.friction = 0.7, c.torsional_friction = 0.02, c.min_normal_force = 10;
-  // the planner's stances keep the centre of pressure 3 cm inside the 0.20 x 0.10 m sole (a
-  // stance on the edge of the support is not one a controller can hold)
-  c.rect_min = {-0.07, -0.035}, c.rect_max = {0.07, 0.035};
   return c;
 }
 

@@ -44,11 +44,12 @@ const BalanceOutput& BalanceController::compute(const Configuration& config, con
     const Vec6 twist = Jf_ * nu;  // hip coordinates: the same twist
     const Vec3 e = X.p - i.pose.p;
     out_.max_interaction_error = std::max(out_.max_interaction_error, e.norm());
+    const double g = i.gain_scale;
     F_int_.segment<3>(row) =
-        gains_.interaction_stiffness * e + gains_.interaction_damping * (twist.head<3>() - i.velocity.head<3>());
+        g * (gains_.interaction_stiffness * e + gains_.interaction_damping * (twist.head<3>() - i.velocity.head<3>()));
     if (n == 6)
-      F_int_.segment<3>(row + 3) = gains_.interaction_rot_stiffness * log_so3(X.R * i.pose.R.transpose()) +
-                                   gains_.interaction_rot_damping * (twist.tail<3>() - i.velocity.tail<3>());
+      F_int_.segment<3>(row + 3) = g * (gains_.interaction_rot_stiffness * log_so3(X.R * i.pose.R.transpose()) +
+                                        gains_.interaction_rot_damping * (twist.tail<3>() - i.velocity.tail<3>()));
     row += n;
   }
   if (k_int) to_com_jacobian(data_, J_int_);
@@ -59,6 +60,12 @@ const BalanceOutput& BalanceController::compute(const Configuration& config, con
   for (const auto& b : ref.balancing) {
     Contact c = b.contact;
     c.min_normal_force *= std::clamp(b.load_scale, 0.0, 1.0);
+    c.torsional_friction *= gains_.torsional_friction_scale;
+    if (c.type == Contact::Type::kUnilateral) {
+      const Eigen::Vector2d mid = 0.5 * (c.rect_min + c.rect_max);
+      c.rect_min = (c.rect_min + gains_.cop_margin).cwiseMin(mid);
+      c.rect_max = (c.rect_max - gains_.cop_margin).cwiseMax(mid);
+    }
     contacts_.push_back(c);
     k += c.dim();
   }

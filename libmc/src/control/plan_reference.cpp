@@ -20,7 +20,8 @@ const Eigen::VectorXd* wrench_at(const SequencePlan& plan, const PlanWaypoint& w
 
 }  // namespace
 
-PlanReference::PlanReference(const Model& model, SequencePlan plan) : model_(model), plan_(std::move(plan)) {
+PlanReference::PlanReference(const Model& model, SequencePlan plan, double contact_hold)
+    : model_(model), plan_(std::move(plan)), contact_hold_(contact_hold) {
   if (plan_.waypoints.empty()) throw std::invalid_argument("a plan without waypoints");
   // The planner's last waypoint is the stance shared with the final set, still held by the set
   // before it: load the final set from there (a last segment at rest, its wrenches quasi-static).
@@ -96,6 +97,15 @@ const PlanReference::Sample& PlanReference::sample(double t) {
     bal.load_scale = Fa && Fb ? 1.0 : Fb ? s : Fa ? 1 - s : 0.0;
   }
   r.interaction.clear();
+  for (const auto& bal : r.balancing)  // contacts are also held in place, fully while lightly loaded
+    if (bal.load_scale < 1.0 || contact_hold_ > 0) {
+      BalanceReference::Interaction in;
+      in.end_effector = bal.contact.end_effector;
+      in.pose = bal.contact.pose;
+      in.orientation = bal.contact.type == Contact::Type::kUnilateral;
+      in.gain_scale = std::max(1.0 - bal.load_scale, contact_hold_);
+      r.interaction.push_back(in);
+    }
   for (size_t e = 0; e < end_effectors_.size(); ++e) {
     const bool balancing =
         std::any_of(set.begin(), set.end(), [&](const Contact& c) { return c.end_effector == end_effectors_[e]; });

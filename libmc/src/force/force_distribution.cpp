@@ -36,8 +36,12 @@ void ForceDistribution::set_contacts(const Model& model, const Data& data, const
   qp_.H = Eigen::MatrixXd::Zero(k, k);
   row = 0;
   for (const auto& c : contacts) {
-    for (int i = 0; i < c.dim(); ++i)
-      qp_.H(row + i, row + i) = 2.0 * (i < 3 ? options.force_weight : options.torque_weight);
+    for (int i = 0; i < c.dim(); ++i) {
+      const bool tangential = c.type == Contact::Type::kUnilateral && i < 2;
+      qp_.H(row + i, row + i) = 2.0 * (tangential ? options.tangential_weight
+                                       : i < 3    ? options.force_weight
+                                                  : options.torque_weight);
+    }
     row += c.dim();
   }
   qp_.A_eq = J_.leftCols<6>().transpose();  // J_u'

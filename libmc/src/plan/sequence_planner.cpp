@@ -56,7 +56,21 @@ std::vector<Contact> free_contacts(const ContactSequence& seq, size_t k) {
 SequencePlan plan_sequence(const Model& model, CollisionChecker* checker, const ContactSequence& sequence,
                            const ComConfiguration& start, const SequencePlanOptions& options) {
   const auto t0 = Clock::now();
-  SequencePlan plan = plan_all_transitions(model, checker, sequence, start, options, t0);
+  // plan with centres of pressure kept the margin inside every sole; report the contacts as given
+  ContactSequence planning = sequence;
+  for (auto& set : planning)
+    for (auto& c : set)
+      if (c.type == Contact::Type::kUnilateral) {
+        c.rect_min += options.cop_margin, c.rect_max -= options.cop_margin;
+        if ((c.rect_min.array() > c.rect_max.array()).any()) {
+          SequencePlan plan;
+          plan.sequence = sequence;
+          plan.message = "contact " + c.label + ": the sole is smaller than twice the CoP margin";
+          return plan;
+        }
+      }
+  SequencePlan plan = plan_all_transitions(model, checker, planning, start, options, t0);
+  plan.sequence = sequence;
   plan.planning_time = std::chrono::duration<double>(Clock::now() - t0).count();
   return plan;
 }

@@ -16,7 +16,8 @@
 // Contact switches without jerks: each balancing contact has a load scale s in [0, 1] (the
 // ramp before a release or after a touch-down): its minimum normal force is s f_min and its
 // deviation from F^d (which the plan ramps) is weighted by 1 + w_ramp (1 - s), so its load
-// follows F^d down to zero or up from it.
+// follows F^d down to zero or up from it. An end effector may be both balancing and held by an
+// interaction compliance (plan_reference.hpp does so for soles being loaded or unloaded).
 #pragma once
 
 #include <string>
@@ -41,6 +42,12 @@ struct BalanceGains {
   double joint_stiffness = 0.25;  // K_q,j = joint_stiffness * effort_limit_j [N m/rad]
   double joint_damping = 0.003;   // D_q,j = joint_damping * effort_limit_j [N m s/rad]
   double ramp_weight = 200;       // w_ramp
+  // the centre of pressure is kept this far inside each sole (x, y) [m]: a foot loaded at its
+  // edge rolls onto the edge and slides
+  Eigen::Vector2d cop_margin = Eigen::Vector2d(0.0, 0.0);
+  // scales mu~ of eq. (8): a sole on a few contact points resists far less torsion than its
+  // area suggests, and a lightly loaded foot then spins about its normal
+  double torsional_friction_scale = 0.25;
 };
 
 // What the controller tracks at one instant (from a plan, or a fixed stance).
@@ -60,6 +67,7 @@ struct BalanceReference {
     Pose pose;                     // desired, world
     Vec6 velocity = Vec6::Zero();  // desired (linear, angular), world axes
     bool orientation = true;       // hands on a rail: position only
+    double gain_scale = 1.0;       // multiplies its stiffness and damping
   };
   std::vector<Interaction> interaction;
 };

@@ -22,7 +22,10 @@ class PlanReference {
  public:
   static constexpr double kLoadRate = 300;  // [N/s] peak load rate of the final set's ramp-in
 
-  PlanReference(const Model& model, SequencePlan plan);
+  // contact_hold: balancing soles also keep a Cartesian compliance to their contact pose scaled
+  // by max(1 - s, contact_hold) (full while a contact is loaded or unloaded): the simulated
+  // soles creep about their normal under small torsion otherwise.
+  PlanReference(const Model& model, SequencePlan plan, double contact_hold = 0.5);
 
   double duration() const { return plan_.waypoints.empty() ? 0.0 : plan_.waypoints.back().time; }
   const SequencePlan& plan() const { return plan_; }
@@ -41,6 +44,7 @@ class PlanReference {
   SequencePlan plan_;
   std::vector<std::string> end_effectors_;  // every end effector of the sequence
   std::vector<std::vector<Pose>> ee_pose_;  // per waypoint, per end effector
+  double contact_hold_ = 0.5;
   Sample sample_;
 };
 

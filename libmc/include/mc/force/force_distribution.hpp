@@ -30,6 +30,8 @@ using Vec6 = Eigen::Matrix<double, 6, 1>;
 
 struct ForceDistributionOptions {
   double force_weight = 1.0;      // diagonal of Q for force components [1/N^2]
+  double tangential_weight = 10;  // ... for the tangential forces of unilateral contacts: no squeezing
+                                  // of the feet against each other to the friction limits
   double torque_weight = 10.0;    // diagonal of Q for moment components [1/(N m)^2]
   bool torque_limits = true;      // eq. (17) with the model's effort limits (joints without one are free)
   double exact_tolerance = 1e-9;  // e_qp below this (relative to |w|) counts as an exact solution

@@ -30,6 +30,10 @@ struct SequencePlanOptions {
   double joint_velocity = 0.5, joint_acceleration = 2.0;
   double force_rate = 300, force_acceleration = 1500;
   double time_scale = 1.0;
+  // Every stance and path node keeps each sole's centre of pressure this far inside its
+  // rectangle (x, y) [m], so that a controller can hold it; the plan reports the contacts as
+  // given, whose wrenches then satisfy the full rectangles with that margin to spare.
+  Eigen::Vector2d cop_margin = Eigen::Vector2d(0.03, 0.015);
   // Called after each planned transition (done of total), e.g. to report progress.
   std::function<void(size_t done, size_t total, const std::string& transition)> progress;
 };
