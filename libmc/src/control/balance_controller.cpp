@@ -105,6 +105,13 @@ const BalanceOutput& BalanceController::compute(const Configuration& config, con
     tau_null -= J_all_l_.transpose() * JJt.ldlt().solve(J_all_l_ * tau_null);  // N_null = I - J^+ J
   }
   tau_offset += tau_null;
+  // The interaction and null-space torques are secondary: they never take a joint past 90% of
+  // its limit, so that (17) keeps room for the contact wrenches (joints the contacts hardly move,
+  // like the wrists, would otherwise make the QP infeasible).
+  for (int j = 0; j < nq; ++j) {
+    const double limit = model_.joints[j].effort_limit;
+    if (limit > 0) tau_offset[j] = std::clamp(tau_offset[j], -0.9 * limit, 0.9 * limit);
+  }
 
   if (k == 0) {
     out_.status = ForceDistributionResult::Status::kFailed;
