@@ -1,7 +1,9 @@
 #!/usr/bin/env bash
 # The main job, as far as the pipeline exists: start the demo profile under the process
-# manager with recording on, show the services' health, stop, and summarise the recording.
-# Later issues extend this to the stairs climb with the handrail (see docs/ARCHITECTURE.md).
+# manager with recording on (the paper's stairs in real time, the robot balancing under
+# whole_body_ctrl), ask contact_planner for the stairs climb with the handrail from the scene's
+# task file, show the services' health, stop, and summarise the recording. Executing the climb
+# in closed loop is still open (issue #6).
 set -euo pipefail
 ROOT=$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)
 MC="$ROOT/scripts/mc"
@@ -13,7 +15,12 @@ mkdir -p "$OUT" "$LOGS"
 before=$(ls "$LOGS"/*.lcmlog 2>/dev/null || true)
 "$MC" up demo --record
 trap '"$MC" down >/dev/null 2>&1 || true' EXIT
-sleep "${MC_DEMO_SECONDS:-5}"
+sleep 2
+# the simulation ran before the controller was up: start the robot again from the scene, balanced
+"$BUILD/services/tools/mc_tool" reset
+sleep 1
+"$BUILD/services/tools/mc_tool" plan --timeout 90 | tee "$OUT/plan.txt" || echo "mc: the plan request failed (see above)" >&2
+sleep "${MC_DEMO_SECONDS:-3}"
 MC_STATUS_WAIT=2 "$MC" status | tee "$OUT/status.txt"
 "$MC" down
 trap - EXIT

@@ -2,11 +2,11 @@ description: The pipeline so far - the TORO model, the Bullet simulation of the 
 services:
   - name: model_publisher
     args: [--config, config/services/model_publisher.yaml]
-  - name: bullet_sim
-    args: [--config, config/services/bullet_sim.yaml]
-  - name: contact_planner
-    args: [--config, config/services/contact_planner.yaml]
   - name: whole_body_ctrl
     args: [--config, config/services/whole_body_ctrl.yaml]
+  - name: contact_planner
+    args: [--config, config/services/contact_planner.yaml]
+  - name: bullet_sim
+    args: [--config, config/services/bullet_sim.yaml]
   - name: channel_monitor
     args: [--config, config/services/channel_monitor.yaml]

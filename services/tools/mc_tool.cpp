@@ -1,6 +1,10 @@
 // mc_tool: small LCM helpers behind scripts/mc.
 //   mc_tool status [--timeout S] [--lcm-url URL]   latest MC_STATUS heartbeat of each service
 //   mc_tool logdump FILE                            one line per event: channel, bytes, FNV-1a of the payload
+//   mc_tool reset [--lcm-url URL]                   the simulator back to its scene's initial state
+//   mc_tool plan [--seed N] [--timeout S] [--lcm-url URL]
+//                                                   asks contact_planner for the scene's task (FROM_SCENE)
+//                                                   and prints the answer; exit 0 when a plan came back OK
 #include <lcm/lcm.h>
 #include <lcm/lcm-cpp.hpp>
 
@@ -9,17 +13,23 @@
 #include <cstring>
 #include <map>
 #include <string>
+#include <thread>
 
 #include "mc/channels.hpp"
+#include "mc/contact_plan_request_t.hpp"
 #include "mc/msg_check.hpp"
 #include "mc/service_status_t.hpp"
+#include "mc/sim_command_t.hpp"
+#include "mc/whole_body_plan_t.hpp"
 
 namespace {
 
 int usage() {
   std::fprintf(stderr,
                "usage: mc_tool status [--timeout SECONDS] [--lcm-url URL]\n"
-               "       mc_tool logdump FILE\n");
+               "       mc_tool logdump FILE\n"
+               "       mc_tool reset [--lcm-url URL]\n"
+               "       mc_tool plan [--seed N] [--timeout SECONDS] [--lcm-url URL]\n");
   return 2;
 }
 
@@ -109,6 +119,96 @@ int logdump(const char* path) {
   return 0;
 }
 
+int reset(int argc, char** argv) {
+  std::string url;
+  for (int i = 2; i < argc; ++i) {
+    if (std::string(argv[i]) == "--lcm-url" && i + 1 < argc)
+      url = argv[++i];
+    else
+      return usage();
+  }
+  lcm::LCM lcm(url);
+  if (!lcm.good()) {
+    std::fprintf(stderr, "mc_tool: cannot open LCM (run scripts/mc setup)\n");
+    return 1;
+  }
+  mc::sim_command_t c{};
+  c.command = mc::sim_command_t::RESET;
+  c.base_pose.orientation[0] = 1;
+  return lcm.publish(mc::channels::SIM_COMMAND, &c) == 0 ? 0 : 1;
+}
+
+// Requests the scene's plan until the planner has what it needs (model, scene, state), then
+// waits for the answer.
+int plan(int argc, char** argv) {
+  double timeout = 60;
+  int64_t seed = 1;
+  std::string url;
+  for (int i = 2; i < argc; ++i) {
+    const std::string a = argv[i];
+    if (a == "--timeout" && i + 1 < argc)
+      timeout = std::atof(argv[++i]);
+    else if (a == "--seed" && i + 1 < argc)
+      seed = std::atoll(argv[++i]);
+    else if (a == "--lcm-url" && i + 1 < argc)
+      url = argv[++i];
+    else
+      return usage();
+  }
+  lcm::LCM lcm(url);
+  if (!lcm.good()) {
+    std::fprintf(stderr, "mc_tool: cannot open LCM (run scripts/mc setup)\n");
+    return 1;
+  }
+  struct Ctx {
+    int64_t id = 0;
+    bool done = false, planner_up = false;
+    mc::whole_body_plan_t answer;
+  } ctx;
+  lcm.subscribeFunction<mc::whole_body_plan_t, Ctx*>(
+      mc::channels::WHOLE_BODY_PLAN,
+      [](const lcm::ReceiveBuffer*, const std::string&, const mc::whole_body_plan_t* p, Ctx* c) {
+        if (p->request_id == c->id) c->answer = *p, c->done = true;
+      },
+      &ctx);
+  lcm.subscribeFunction<mc::service_status_t, Ctx*>(
+      mc::channels::MC_STATUS,
+      [](const lcm::ReceiveBuffer*, const std::string&, const mc::service_status_t* st, Ctx* c) {
+        if (st->name == "contact_planner") c->planner_up = true;
+      },
+      &ctx);
+  const auto end = std::chrono::steady_clock::now() + std::chrono::duration<double>(timeout);
+  auto left = [&] { return std::chrono::duration<double>(end - std::chrono::steady_clock::now()).count(); };
+  while (!ctx.planner_up && left() > 0) lcm.handleTimeout(50);  // it listens once it heartbeats
+  while (ctx.planner_up && left() > 0) {
+    mc::contact_plan_request_t r{};
+    r.utime = std::chrono::duration_cast<std::chrono::microseconds>(std::chrono::system_clock::now().time_since_epoch())
+                  .count();
+    r.request_id = ctx.id = r.utime;
+    r.mode = mc::contact_plan_request_t::FROM_SCENE;
+    r.seed = seed;
+    ctx.done = false;
+    lcm.publish(mc::channels::CONTACT_PLAN_REQUEST, &r);
+    while (!ctx.done && left() > 0) lcm.handleTimeout(50);
+    if (!ctx.done) break;
+    const mc::whole_body_plan_t& p = ctx.answer;
+    if (p.status == mc::whole_body_plan_t::INVALID_REQUEST && p.message.find("received yet") != std::string::npos) {
+      std::this_thread::sleep_for(std::chrono::milliseconds(500));  // the planner is still gathering its inputs
+      continue;
+    }
+    if (p.status != mc::whole_body_plan_t::OK) {
+      std::printf("plan failed: %s\n", p.message.c_str());
+      return 1;
+    }
+    std::printf("plan for %s: %d contact sets, %d waypoints, %.1f s of motion, planned in %.2f s\n",
+                p.robot_name.c_str(), p.sequence.num_sets, p.num_waypoints,
+                p.num_waypoints ? p.waypoints.back().time : 0.0, p.planning_time);
+    return 0;
+  }
+  std::printf("plan: no answer from contact_planner within %.0f s\n", timeout);
+  return 1;
+}
+
 }  // namespace
 
 int main(int argc, char** argv) {
@@ -116,5 +216,7 @@ int main(int argc, char** argv) {
   const std::string cmd = argv[1];
   if (cmd == "status") return status(argc, argv);
   if (cmd == "logdump" && argc == 3) return logdump(argv[2]);
+  if (cmd == "plan") return plan(argc, argv);
+  if (cmd == "reset") return reset(argc, argv);
   return usage();
 }

@@ -36,6 +36,7 @@ mc::rt::ConfigSchema schema() {
   s.add("max_interaction_error", 0.05, "[m] beyond this -> HOLD", 1e-4);
   s.add("max_qp_residual", 5.0, "[N] residual of eq. (26) beyond this -> HOLD", 0.0);
   s.add("max_plan_start_error", 0.03, "[m] a plan must start within this of the CoM", 1e-4);
+  s.add("follow_plans", true, "execute WHOLE_BODY_PLANs (false: balance only, plans are ignored)");
   s.add("status_every", int64_t{10}, "CONTROLLER_STATUS every N ticks", 1.0, 100000.0);
   return s;
 }
@@ -59,6 +60,7 @@ struct Controller {
   std::string grasp_target;
   double max_age = 0.005, damping = 5, max_com = 0.05, max_int = 0.05, max_res = 5, max_start = 0.03;
   int status_every = 10;
+  bool follow_plans = true;
   std::vector<mc::GraspEvent> events;
 
   explicit Controller(Service& s) : svc(s) {}
@@ -89,6 +91,7 @@ struct Controller {
 
   void on_plan(const mc::whole_body_plan_t& p) {
     if (p.status != mc::whole_body_plan_t::OK) return;  // failures are the planner's to report
+    if (!follow_plans) return svc.log().info("plan " + std::to_string(p.request_id) + " ignored (follow_plans: false)");
     if (!model || !has_hold) return svc.report("plan " + std::to_string(p.request_id) + " refused: not balancing yet");
     const mc::convert::DecodedPlan d = mc::convert::to_plan(*model, p);
     if (!d.error.empty()) return svc.report("plan " + std::to_string(p.request_id) + " refused: " + d.error);
@@ -139,6 +142,11 @@ struct Controller {
       return svc.report("EST_ROBOT_STATE refused: " + err);
     const mc::convert::RobotState s = mc::convert::to_state(*model, m);
     const double gap = last_utime < 0 ? 0.0 : static_cast<double>(m.utime - last_utime) * 1e-6;
+    if (gap < 0) {  // the simulator was reset: take the stance again
+      has_hold = false;
+      follower.reset();
+      svc.log().info("state time went back by " + std::to_string(-gap) + " s (a reset): taking the stance again");
+    }
     last_utime = m.utime;
     if (gap > max_age) {
       set_mode(Status::DAMPING, "state " + std::to_string(gap * 1e3) + " ms after the previous one: damping");
@@ -241,6 +249,7 @@ int run(Service& svc) {
   c.max_res = cfg.get<double>("max_qp_residual");
   c.max_start = cfg.get<double>("max_plan_start_error");
   c.status_every = static_cast<int>(cfg.get<int64_t>("status_every"));
+  c.follow_plans = cfg.get<bool>("follow_plans");
   svc.subscribe<mc::robot_model_t>(mc::channels::ROBOT_MODEL,
                                    [&](const mc::robot_model_t& m, const mc::rt::Received&) { c.on_model(m); });
   svc.subscribe<mc::robot_state_t>(mc::channels::EST_ROBOT_STATE,

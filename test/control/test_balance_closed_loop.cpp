@@ -66,9 +66,11 @@ SequencePlan plan_for(testing::ClosedLoop& loop, const ContactSequence& seq, con
   return plan_sequence(loop.model, &checker, seq, to_com_configuration(loop.model, d, loop.sim.state().config), o);
 }
 
-// Open (issue #6): the swing and the placement track to 2 mm, but once the placed foot joins
-// the balancing set the force distribution turns residual and the robot falls; disabled until
-// that is understood (run them with test_control --gtest_also_run_disabled_tests).
+// Open (issue #6), run with `test_control --gtest_also_run_disabled_tests`. The step: the CoM
+// shift, the unloading, the swing and the placement track to 2 mm and the robot stands on the
+// step, but the placed sole creeps about its normal while it is loaded (1.4 cm against the
+// 1 cm asked for). The climb: the first reach of the hand to the rail already pushes the feet
+// sideways to their friction limits and the robot falls.
 TEST(BalanceClosedLoop, DISABLED_LiftsAFootAndPlacesItOnTheFirstStep) {
   testing::ClosedLoop loop("stairs_paper");
   const ContactSet feet = loop.current_feet();

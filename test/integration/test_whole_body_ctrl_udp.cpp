@@ -1,6 +1,6 @@
 // whole_body_ctrl closing the loop with bullet_sim over UDP multicast, in lockstep (the
-// simulator advances one tick per ROBOT_COMMAND, the controller answers every state): the
-// robot balances on flat ground and recovers from a 40 N push at the hip.
+// simulator advances one tick per ROBOT_COMMAND, the controller answers every state) and in
+// real time: the robot balances and recovers from a 40 N push at the hip.
 #include <gtest/gtest.h>
 #include <lcm/lcm-cpp.hpp>
 
@@ -55,8 +55,7 @@ struct Client {
   }
 };
 
-TEST(WholeBodyCtrlUdp, BalancesInClosedLoopAndRecoversFromAPush) {
-  const std::string url = "udpm://239.255.76.67:7781?ttl=0";
+void balance_and_push(const std::string& url, const std::string& scene, const std::string& mode) {
   Client client(url);
   const std::string urdf = std::string(MC_CONFIG_DIR) + "/robots/toro/toro.urdf";
   ChildProcess ctrl(
@@ -64,8 +63,8 @@ TEST(WholeBodyCtrlUdp, BalancesInClosedLoopAndRecoversFromAPush) {
   ChildProcess models(
       {MC_MODEL_PUBLISHER, "--lcm-url", url, "--config", write("models", "urdf: " + urdf + "\nrate: 5\n")});
   ChildProcess sim({MC_BULLET_SIM, "--lcm-url", url, "--config",
-                    write("sim", "urdf: " + urdf + "\nscene: " + MC_CONFIG_DIR +
-                                     "/scenes/flat.yaml\nmode: lockstep\ncommand_timeout: 1.0\n")});
+                    write("sim", "urdf: " + urdf + "\nscene: " + MC_CONFIG_DIR + "/scenes/" + scene +
+                                     ".yaml\nmode: " + mode + "\ncommand_timeout: 1.0\n")});
   // start the loop once the controller has the model: a RESET publishes the first state
   mc::sim_command_t reset{};
   reset.command = mc::sim_command_t::RESET;
@@ -76,6 +75,11 @@ TEST(WholeBodyCtrlUdp, BalancesInClosedLoopAndRecoversFromAPush) {
     running = client.wait([&] { return client.statuses > 0; }, 0.5);
   }
   ASSERT_TRUE(running) << "the loop did not start";
+  // in real time the robot sagged under the simulator's damping until the controller had the
+  // model: start again from the scene, with the controller running (it takes the stance anew)
+  const int64_t before_reset = client.state.utime;
+  client.lcm.publish(mc::channels::SIM_COMMAND, &reset);
+  ASSERT_TRUE(client.wait([&] { return client.state.utime < before_reset || before_reset < 200000; }, 5));
   // 3 s of simulated time standing
   ASSERT_TRUE(client.wait([&] { return client.state.utime >= 3000000; }, 120)) << client.state.utime;
   EXPECT_EQ(client.status.mode, mc::controller_status_t::BALANCING) << client.status.message;
@@ -104,6 +108,15 @@ TEST(WholeBodyCtrlUdp, BalancesInClosedLoopAndRecoversFromAPush) {
   EXPECT_GT(client.state.base_pose.position[2], 0.9) << "fell";
   EXPECT_EQ(client.status.mode, mc::controller_status_t::BALANCING) << client.status.message;
   EXPECT_EQ(ctrl.stop(), 0);
+}
+
+TEST(WholeBodyCtrlUdp, BalancesInLockstepAndRecoversFromAPush) {
+  balance_and_push("udpm://239.255.76.67:7781?ttl=0", "flat", "lockstep");
+}
+
+// The same paced by the wall clock, on the paper's stairs scene (commands arrive a tick late).
+TEST(WholeBodyCtrlUdp, BalancesInRealTimeOnTheStairsSceneAndRecoversFromAPush) {
+  balance_and_push("udpm://239.255.76.67:7782?ttl=0", "stairs_paper", "realtime");
 }
 
 }  // namespace
