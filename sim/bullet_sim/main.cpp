@@ -36,6 +36,8 @@ mc::rt::ConfigSchema schema() {
   s.add("self_collision", false, "robot links collide with each other");
   s.add("fixed_base", false, "hold the base in place");
   s.add("grasp_tolerance", 0.03, "[m] a grasp frame must be this close to the rail", 0.0);
+  s.add("grasp_frames", std::vector<std::string>{"l_grasp", "r_grasp"},
+        "hand frames; their bodies pass through graspable shapes (the gripper closes around them)");
   s.add("command_timeout", 0.05, "[s] of simulated time without ROBOT_COMMAND before the safe behaviour", 0.001);
   s.add("timeout_behaviour", std::string("damp"), "damp (tau = -d qdot) or limp (tau = 0)");
   s.add("timeout_damping", 5.0, "[N m s/rad] of the damp behaviour", 0.0);
@@ -297,6 +299,7 @@ int run(Service& svc) {
   sc.self_collision = cfg.get<bool>("self_collision");
   sc.fixed_base = cfg.get<bool>("fixed_base");
   sc.grasp_tolerance = cfg.get<double>("grasp_tolerance");
+  sc.grasp_frames = cfg.get<std::vector<std::string>>("grasp_frames");
   sim.world = std::make_unique<mc::SimWorld>(sim.model, sim.scene, sc);
   sim.lockstep = mode == "lockstep";
   sim.state_every = std::max(1, static_cast<int>(std::lround(1.0 / (cfg.get<double>("state_rate") * sc.timestep))));

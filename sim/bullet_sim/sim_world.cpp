@@ -94,6 +94,19 @@ SimWorld::SimWorld(const Model& model, const Scene& scene, const SimConfig& conf
   w.addMultiBody(&mb, kRobotGroup, kSceneGroup | (config.self_collision ? kRobotGroup : 0));
   add_colliders();
   add_scene();
+  for (const auto& f : config.grasp_frames) {
+    const int frame = model.frame_index(f);
+    if (frame < 0) throw std::invalid_argument("grasp frame '" + f + "' is not in the model");
+    for (const auto& [object, body] : in_->body_of) {
+      if (body != model.frames[frame].body) continue;
+      for (const auto& shape : scene_.shapes) {
+        if (!shape.graspable) continue;
+        btCollisionObject* rail = static_object(shape.name);
+        const_cast<btCollisionObject*>(object)->setIgnoreCollisionCheck(rail, true);
+        rail->setIgnoreCollisionCheck(object, true);
+      }
+    }
+  }
   // Joint limits: a constraint per limited joint, in the solver only while the joint is near
   // a limit (see update_limits): far from its limits a joint costs the solver nothing.
   in_->limits.resize(model.nq());

@@ -34,8 +34,11 @@ struct SimConfig {
   bool fixed_base = false;  // the base held in place (tests, calibration)
   Vec3 gravity = Vec3(0, 0, -9.81);
   double grasp_tolerance = 0.03;  // [m] grasp point to the rail's axis
-  bool rk4 = false;               // Bullet's RK4: contact-free runs only (it breaks contacts and constraints)
-  bool friction_anchors = true;   // contacts stick where they were made until friction breaks
+  // Frames of the hands: their bodies do not collide with graspable shapes (a gripper closes
+  // around the rail, its grasp frame on the rail's axis; its collision shapes would hold it off)
+  std::vector<std::string> grasp_frames;
+  bool rk4 = false;              // Bullet's RK4: contact-free runs only (it breaks contacts and constraints)
+  bool friction_anchors = true;  // contacts stick where they were made until friction breaks
 };
 
 struct SimState {
