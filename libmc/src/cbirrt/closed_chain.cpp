@@ -100,12 +100,15 @@ ChainValidity::ChainValidity(const Model& model, const std::vector<Contact>& con
   }
 }
 
-void ChainValidity::allow_free(const std::vector<Contact>& contacts, double depth) {
-  grazing_depth_ = depth;
+void ChainValidity::allow_free(const std::vector<Contact>& contacts, double depth, double clearance, double near) {
+  grazing_depth_ = depth, free_clearance_ = clearance, near_ = near;
   for (const auto& c : contacts) {
-    const int body = model_.frames[model_.frame(c.end_effector)].body;
+    const int frame = model_.frame(c.end_effector);
+    const int body = model_.frames[frame].body;
     if (c.type == Contact::Type::kUnilateral) {
-      grazing_bodies_.push_back(body);
+      auto it = std::find_if(free_feet_.begin(), free_feet_.end(), [&](const FreeFoot& f) { return f.body == body; });
+      if (it == free_feet_.end()) it = free_feet_.insert(free_feet_.end(), FreeFoot{body, frame, {}});
+      it->contacts.push_back(c.pose.p);
     } else if (checker_) {
       for (int o : checker_->obstacles_near(c.pose.p, 0.05)) allowed_.emplace_back(body, o);
     }
@@ -122,10 +125,19 @@ std::string ChainValidity::check(const Configuration& config) {
   if (checker_) {
     checker_->set_allowed(allowed_);
     checker_->update(data_);
-    for (const auto& hit : checker_->close_pairs(0.0)) {
+    for (const auto& hit : checker_->close_pairs(free_feet_.empty() ? 0.0 : free_clearance_)) {
       const int body = model_.collisions[hit.shape].body;
-      const bool grazing = std::find(grazing_bodies_.begin(), grazing_bodies_.end(), body) != grazing_bodies_.end();
-      if (!(grazing && hit.distance > -grazing_depth_)) return "collision " + checker_->describe(hit);
+      const auto foot =
+          std::find_if(free_feet_.begin(), free_feet_.end(), [&](const FreeFoot& f) { return f.body == body; });
+      if (foot == free_feet_.end()) {
+        if (hit.distance < 0) return "collision " + checker_->describe(hit);
+        continue;
+      }
+      const Vec3 p = frame_pose(model_, data_, foot->frame).p;
+      bool near_contact = false;
+      for (const auto& c : foot->contacts) near_contact |= (p - c).norm() < near_;
+      if (near_contact ? hit.distance <= -grazing_depth_ : hit.distance < free_clearance_)
+        return (near_contact ? "collision " : "swing foot clearance ") + checker_->describe(hit);
     }
   }
   com_jacobian(model_, data_);

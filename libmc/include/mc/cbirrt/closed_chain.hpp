@@ -62,17 +62,24 @@ class ChainValidity {
   // "" when valid; requires `config` anchored (e.g. from ClosedChain::anchored).
   std::string check(const Configuration& config);
   // Contacts of end effectors that are free on this path but start or end it in contact (a
-  // foot lifting off or touching down, a hand leaving or taking the rail): a foot's body may
-  // touch anything to within `depth`, a hand may close around its rail.
-  void allow_free(const std::vector<Contact>& contacts, double depth = 0.002);
+  // foot lifting off or touching down, a hand leaving or taking the rail): a hand may close
+  // around its rail; a foot within `near` of one of these contacts may touch anything to within
+  // `depth`, and elsewhere keeps `clearance` from everything (a swing foot that grazes a step
+  // edge in the plan hits it under any tracking error).
+  void allow_free(const std::vector<Contact>& contacts, double depth = 0.002, double clearance = 0.015,
+                  double near = 0.04);
 
  private:
   const Model& model_;
   std::vector<Contact> contacts_;
   CollisionChecker* checker_;
   std::vector<std::pair<int, int>> allowed_;
-  std::vector<int> grazing_bodies_;
-  double grazing_depth_ = 0;
+  struct FreeFoot {
+    int body = 0, frame = 0;
+    std::vector<Vec3> contacts;  // where it lifts off or touches down
+  };
+  std::vector<FreeFoot> free_feet_;
+  double grazing_depth_ = 0, free_clearance_ = 0, near_ = 0;
   double tolerance_;
   Data data_;
   ForceDistribution force_;
