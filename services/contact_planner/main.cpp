@@ -39,7 +39,7 @@ mc::rt::ConfigSchema schema() {
   s.add("hands.reach", 0.85, "[m] horizontal reach from the feet to a usable hand candidate", 0.0);
   s.add("hands.use", true, "use hand candidates where they help");
   s.add("stance.singular_joints", std::vector<std::string>{"l_knee", "r_knee"}, "joints kept off their zero");
-  s.add("stance.cop_margin", std::vector<double>{0.03, 0.015},
+  s.add("stance.cop_margin", std::vector<double>{0.05, 0.025},
         "[m] (x, y) stances keep each sole's centre of pressure this far inside it", 0.0);
   s.add("stance.max_restarts", int64_t{8}, "IK restarts with growing perturbations", 0.0, 1000.0);
   s.add("path.epsilon", 0.05, "[rad] CBiRRT step, eq. (21)", 1e-4, 1.0);

@@ -93,7 +93,7 @@ TEST(SequencePlanner, InfeasibleRequestsFailWithTheTransitionAndTheReason) {
   CollisionChecker checker(m, testing::stairs_obstacles(), Configuration::neutral(m));
   SequencePlanOptions o;
   o.stance = testing::toro_stance_options();
-  o.stance.max_restarts = 1;
+  o.stance.max_restarts = 3;
   o.retries = 1;
   o.time_limit = 20;
   // a footstep 1.5 m ahead: out of reach

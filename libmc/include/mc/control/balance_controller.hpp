@@ -35,8 +35,8 @@ struct BalanceGains {
   Vec3 hip_damping = Vec3(40, 40, 30);          // D_r [N m s/rad]
   double interaction_stiffness = 1500;          // K_i translational [N/m]
   double interaction_damping = 60;              // [N s/m]
-  double interaction_rot_stiffness = 60;        // [N m/rad]
-  double interaction_rot_damping = 3;           // [N m s/rad]
+  double interaction_rot_stiffness = 20;        // [N m/rad]
+  double interaction_rot_damping = 0.5;         // [N m s/rad] (more is unstable on a light wrist at 1 kHz)
   // K_q, D_q of the null-space compliance, per joint in proportion to its effort limit (light
   // wrists get soft gains: a stiff damper on a small inertia is unstable at 1 kHz)
   double joint_stiffness = 0.25;  // K_q,j = joint_stiffness * effort_limit_j [N m/rad]

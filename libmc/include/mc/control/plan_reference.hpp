@@ -25,7 +25,7 @@ class PlanReference {
   // contact_hold: balancing soles also keep a Cartesian compliance to their contact pose scaled
   // by max(1 - s, contact_hold) (full while a contact is loaded or unloaded): the simulated
   // soles creep about their normal under small torsion otherwise.
-  PlanReference(const Model& model, SequencePlan plan, double contact_hold = 0.5);
+  PlanReference(const Model& model, SequencePlan plan, double contact_hold = 0.3);
 
   double duration() const { return plan_.waypoints.empty() ? 0.0 : plan_.waypoints.back().time; }
   const SequencePlan& plan() const { return plan_; }
@@ -44,7 +44,7 @@ class PlanReference {
   SequencePlan plan_;
   std::vector<std::string> end_effectors_;  // every end effector of the sequence
   std::vector<std::vector<Pose>> ee_pose_;  // per waypoint, per end effector
-  double contact_hold_ = 0.5;
+  double contact_hold_ = 0.3;
   Sample sample_;
 };
 

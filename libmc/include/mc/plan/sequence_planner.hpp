@@ -33,7 +33,7 @@ struct SequencePlanOptions {
   // Every stance and path node keeps each sole's centre of pressure this far inside its
   // rectangle (x, y) [m], so that a controller can hold it; the plan reports the contacts as
   // given, whose wrenches then satisfy the full rectangles with that margin to spare.
-  Eigen::Vector2d cop_margin = Eigen::Vector2d(0.03, 0.015);
+  Eigen::Vector2d cop_margin = Eigen::Vector2d(0.05, 0.025);
   // Called after each planned transition (done of total), e.g. to report progress.
   std::function<void(size_t done, size_t total, const std::string& transition)> progress;
 };
