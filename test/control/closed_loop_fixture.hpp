@@ -22,6 +22,12 @@ inline Contact sole_contact(const std::string& ee, const std::string& label) {
   return c;
 }
 
+inline SimConfig sim_config() {
+  SimConfig c;
+  c.grasp_frames = {"l_grasp", "r_grasp"};
+  return c;
+}
+
 struct ClosedLoop {
   Model model;
   Scene scene;
@@ -33,7 +39,7 @@ struct ClosedLoop {
   explicit ClosedLoop(const std::string& scene_name)
       : model(load_urdf_file(std::string(MC_CONFIG_DIR) + "/robots/toro/toro.urdf")),
         scene(load_scene(std::string(MC_CONFIG_DIR) + "/scenes/" + scene_name + ".yaml")),
-        sim(model, scene, SimConfig{}),
+        sim(model, scene, sim_config()),
         controller(model) {
     sim.reset();
   }

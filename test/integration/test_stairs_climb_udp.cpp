@@ -1,0 +1,127 @@
+// The paper's experiment (Sec. VII) as four processes over UDP multicast: bullet_sim in lockstep
+// on the stairs with the handrail, model_publisher, contact_planner planning from the scene's task
+// file, and whole_body_ctrl following the plan (grasping and releasing the rail through
+// SIM_COMMAND). The robot must end with both feet on the top step within 3 cm of the plan.
+#include <gtest/gtest.h>
+#include <lcm/lcm-cpp.hpp>
+
+#include <chrono>
+#include <fstream>
+#include <functional>
+
+#include "child_process.hpp"
+#include "mc/channels.hpp"
+#include "mc/contact_plan_request_t.hpp"
+#include "mc/controller_status_t.hpp"
+#include "mc/convert/robot_state.hpp"
+#include "mc/model/kinematics.hpp"
+#include "mc/model/urdf_loader.hpp"
+#include "mc/robot_state_t.hpp"
+#include "mc/sim_command_t.hpp"
+#include "mc/whole_body_plan_t.hpp"
+
+namespace {
+
+using Clock = std::chrono::steady_clock;
+using mc::testing::ChildProcess;
+
+std::string write(const std::string& name, const std::string& text) {
+  const std::string path = "/tmp/mc_climb_" + name + "_" + std::to_string(getpid()) + ".yaml";
+  std::ofstream(path) << text;
+  return path;
+}
+
+struct Client {
+  lcm::LCM lcm;
+  mc::controller_status_t status{};
+  int statuses = 0;
+  mc::robot_state_t state{};
+  mc::whole_body_plan_t plan{};
+  bool held = false;
+  explicit Client(const std::string& url) : lcm(url) {
+    lcm.subscribeFunction<mc::controller_status_t, Client*>(
+        mc::channels::CONTROLLER_STATUS,
+        [](const lcm::ReceiveBuffer*, const std::string&, const mc::controller_status_t* s, Client* c) {
+          c->status = *s;
+          ++c->statuses;
+          c->held |= s->mode == mc::controller_status_t::HOLD;
+        },
+        this);
+    lcm.subscribeFunction<mc::robot_state_t, Client*>(
+        mc::channels::EST_ROBOT_STATE,
+        [](const lcm::ReceiveBuffer*, const std::string&, const mc::robot_state_t* s, Client* c) { c->state = *s; },
+        this);
+    lcm.subscribeFunction<mc::whole_body_plan_t, Client*>(
+        mc::channels::WHOLE_BODY_PLAN,
+        [](const lcm::ReceiveBuffer*, const std::string&, const mc::whole_body_plan_t* p, Client* c) { c->plan = *p; },
+        this);
+  }
+  bool wait(const std::function<bool()>& pred, double timeout) {
+    const auto end = Clock::now() + std::chrono::duration<double>(timeout);
+    while (!pred() && Clock::now() < end) lcm.handleTimeout(10);
+    return pred();
+  }
+};
+
+TEST(StairsClimbUdp, PlannedFromTheSceneAndExecutedInClosedLoop) {
+  const std::string url = "udpm://239.255.76.67:7791?ttl=0";
+  const std::string config = MC_CONFIG_DIR;
+  Client client(url);
+  ChildProcess ctrl({MC_WHOLE_BODY_CTRL, "--lcm-url", url, "--config", write("ctrl", "follow_plans: true\n")});
+  ChildProcess planner(
+      {MC_CONTACT_PLANNER, "--lcm-url", url, "--config", write("planner", "task_dir: " + config + "/tasks\n")});
+  ChildProcess models({MC_MODEL_PUBLISHER, "--lcm-url", url, "--config",
+                       write("models", "urdf: " + config + "/robots/toro/toro.urdf\nrate: 5\n")});
+  ChildProcess sim({MC_BULLET_SIM, "--lcm-url", url, "--config",
+                    write("sim", "urdf: " + config + "/robots/toro/toro.urdf\nscene: " + config +
+                                     "/scenes/stairs_paper.yaml\nmode: lockstep\ncommand_timeout: 1.0\n")});
+  mc::sim_command_t reset{};
+  reset.command = mc::sim_command_t::RESET;
+  reset.base_pose.orientation[0] = 1;
+  bool running = false;
+  for (int attempt = 0; attempt < 20 && !running; ++attempt) {
+    client.lcm.publish(mc::channels::SIM_COMMAND, &reset);
+    running = client.wait([&] { return client.statuses > 0; }, 0.5);
+  }
+  ASSERT_TRUE(running) << "the loop did not start";
+  client.lcm.publish(mc::channels::SIM_COMMAND, &reset);  // from the scene's stance, balanced
+  client.wait([] { return false; }, 0.2);
+
+  // ask for the plan (the planner may still be gathering the model and the scene)
+  bool planned = false;
+  for (int attempt = 1; attempt <= 20 && !planned; ++attempt) {
+    mc::contact_plan_request_t r{};
+    r.request_id = attempt;
+    r.mode = mc::contact_plan_request_t::FROM_SCENE;
+    r.seed = 1;
+    client.lcm.publish(mc::channels::CONTACT_PLAN_REQUEST, &r);
+    ASSERT_TRUE(client.wait([&] { return client.plan.request_id == attempt; }, 60)) << "no answer";
+    planned = client.plan.status == mc::whole_body_plan_t::OK;
+    if (!planned && client.plan.message.find("received yet") == std::string::npos) FAIL() << client.plan.message;
+    if (!planned) client.wait([] { return false; }, 0.5);
+  }
+  ASSERT_EQ(client.plan.status, mc::whole_body_plan_t::OK) << client.plan.message;
+  ASSERT_TRUE(client.wait([&] { return client.status.mode == mc::controller_status_t::FOLLOWING; }, 10))
+      << client.status.message;
+  const double duration = client.plan.waypoints.back().time;
+  // follow it to the end (lockstep runs faster than real time)
+  ASSERT_TRUE(client.wait([&] { return client.status.message.find("done") != std::string::npos || client.held; },
+                          20 + 2.0 * duration))
+      << client.status.message;
+  EXPECT_FALSE(client.held) << client.status.message;
+  client.wait([&] { return false; }, 1.0);  // settle on the final stance
+
+  const mc::Model model = mc::load_urdf_file(config + "/robots/toro/toro.urdf");
+  const mc::convert::RobotState s = mc::convert::to_state(model, client.state);
+  mc::Data d(model);
+  mc::forward_kinematics(model, d, s.config);
+  const mc::Vec3 left = mc::frame_pose(model, d, model.frame("l_sole")).p;
+  const mc::Vec3 right = mc::frame_pose(model, d, model.frame("r_sole")).p;
+  // config/tasks/stairs_paper.yaml: the last footsteps, on the top step
+  EXPECT_LT((left - mc::Vec3(0.80, 0.095, 0.15)).norm(), 0.03) << left.transpose();
+  EXPECT_LT((right - mc::Vec3(0.80, -0.095, 0.15)).norm(), 0.03) << right.transpose();
+  EXPECT_GT(s.config.base_position.z(), 1.0) << "fell";
+  EXPECT_EQ(ctrl.stop(), 0);
+}
+
+}  // namespace
