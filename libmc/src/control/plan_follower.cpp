@@ -4,6 +4,18 @@
 
 namespace mc {
 
+SequencePlan start_from(const Model& model, SequencePlan plan, const Configuration& current, double blend_time) {
+  if (plan.waypoints.empty() || !(blend_time > 0)) return plan;
+  PlanWaypoint first = plan.waypoints.front();
+  Data data(model);
+  first.config = current;
+  first.y = to_com_configuration(model, data, current);
+  for (auto& w : plan.waypoints) w.time += blend_time;
+  plan.waypoints.insert(plan.waypoints.begin(), first);
+  plan.duration += blend_time;
+  return plan;
+}
+
 const PlanReference::Sample& PlanFollower::tick(double dt, std::vector<GraspEvent>& events) {
   events.clear();
   if (started_ && !holding_) time_ = std::min(time_ + dt, reference_.duration());

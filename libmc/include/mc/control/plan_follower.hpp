@@ -15,6 +15,11 @@ struct GraspEvent {
   std::string end_effector, label;
 };
 
+// The plan with a first segment of `blend_time` seconds from the robot's current configuration
+// to the plan's first waypoint (same contacts and wrenches): a plan computed a while ago, or
+// from an estimate, starts where the robot is, with its arms and posture as they are now.
+SequencePlan start_from(const Model& model, SequencePlan plan, const Configuration& current, double blend_time);
+
 class PlanFollower {
  public:
   PlanFollower(const Model& model, SequencePlan plan) : reference_(model, std::move(plan)) {}
