@@ -31,11 +31,13 @@ mc::rt::ConfigSchema schema() {
   s.add("foot.rect_max", std::vector<double>{0.09, 0.045}, "[m]");
   s.add("grasp_target", std::string("handrail"), "scene shape the hands grasp");
   s.add("max_state_age", 0.005, "[s] older state (by its utime against the previous one) -> DAMPING", 1e-4);
+  s.add("max_outage", 0.1, "[s] a longer gap in the state also drops the plan and re-takes the stance", 1e-4);
   s.add("damping", 5.0, "[N m s/rad] of DAMPING", 0.0);
   s.add("max_com_error", 0.05, "[m] beyond this -> HOLD", 1e-4);
   s.add("max_interaction_error", 0.05, "[m] beyond this -> HOLD", 1e-4);
   s.add("max_qp_residual", 5.0, "[N] residual of eq. (26) beyond this -> HOLD", 0.0);
   s.add("max_plan_start_error", 0.03, "[m] a plan must start within this of the CoM", 1e-4);
+  s.add("plan_blend_time", 2.0, "[s] from the current posture to a plan's first waypoint", 0.0, 60.0);
   s.add("follow_plans", true, "execute WHOLE_BODY_PLANs (false: balance only, plans are ignored)");
   s.add("status_every", int64_t{10}, "CONTROLLER_STATUS every N ticks", 1.0, 100000.0);
   return s;
@@ -58,9 +60,11 @@ struct Controller {
   double friction = 0.7;
   Eigen::Vector2d rect_min, rect_max;
   std::string grasp_target;
-  double max_age = 0.005, damping = 5, max_com = 0.05, max_int = 0.05, max_res = 5, max_start = 0.03;
+  double max_outage = 0.1, max_age = 0.005, damping = 5, max_com = 0.05, max_int = 0.05, max_res = 5, max_start = 0.03;
   int status_every = 10;
   bool follow_plans = true;
+  double blend_time = 2.0;
+  mc::Configuration current;  // of the latest state
   std::vector<mc::GraspEvent> events;
 
   explicit Controller(Service& s) : svc(s) {}
@@ -100,7 +104,7 @@ struct Controller {
     if (off > max_start)
       return svc.report("plan " + std::to_string(p.request_id) + " refused: it starts " + std::to_string(off) +
                         " m from the current CoM");
-    follower = std::make_unique<mc::PlanFollower>(*model, d.plan);
+    follower = std::make_unique<mc::PlanFollower>(*model, mc::start_from(*model, d.plan, current, blend_time));
     plan_id = p.request_id;
     set_mode(Status::FOLLOWING, "following plan " + std::to_string(plan_id));
   }
@@ -141,6 +145,7 @@ struct Controller {
     if (const std::string err = mc::convert::check_joints(*model, m); !err.empty())
       return svc.report("EST_ROBOT_STATE refused: " + err);
     const mc::convert::RobotState s = mc::convert::to_state(*model, m);
+    current = s.config;
     const double gap = last_utime < 0 ? 0.0 : static_cast<double>(m.utime - last_utime) * 1e-6;
     if (gap < 0) {  // the simulator was reset: take the stance again
       has_hold = false;
@@ -151,10 +156,14 @@ struct Controller {
     if (gap > max_age) {
       set_mode(Status::DAMPING, "state " + std::to_string(gap * 1e3) + " ms after the previous one: damping");
       send_damping(s, m.utime);
-      has_hold = false;  // re-take the stance when the state flows again
-      follower.reset();
+      if (gap > max_outage) {  // too long to carry on: re-take the stance, drop the plan
+        has_hold = false;
+        follower.reset();
+      }
       return;
     }
+    if (mode == Status::DAMPING && has_hold)  // a short outage: carry on
+      set_mode(follower ? Status::FOLLOWING : Status::BALANCING, "state flows again");
     if (!has_hold) {
       hold_here(s.config);
       set_mode(Status::BALANCING, "balancing on " + std::to_string(feet.size()) + " feet");
@@ -243,6 +252,7 @@ int run(Service& svc) {
   c.rect_min = Eigen::Vector2d(lo[0], lo[1]), c.rect_max = Eigen::Vector2d(hi[0], hi[1]);
   c.grasp_target = cfg.get<std::string>("grasp_target");
   c.max_age = cfg.get<double>("max_state_age");
+  c.max_outage = cfg.get<double>("max_outage");
   c.damping = cfg.get<double>("damping");
   c.max_com = cfg.get<double>("max_com_error");
   c.max_int = cfg.get<double>("max_interaction_error");
@@ -250,6 +260,7 @@ int run(Service& svc) {
   c.max_start = cfg.get<double>("max_plan_start_error");
   c.status_every = static_cast<int>(cfg.get<int64_t>("status_every"));
   c.follow_plans = cfg.get<bool>("follow_plans");
+  c.blend_time = cfg.get<double>("plan_blend_time");
   svc.subscribe<mc::robot_model_t>(mc::channels::ROBOT_MODEL,
                                    [&](const mc::robot_model_t& m, const mc::rt::Received&) { c.on_model(m); });
   svc.subscribe<mc::robot_state_t>(mc::channels::EST_ROBOT_STATE,
