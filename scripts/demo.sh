@@ -1,9 +1,10 @@
 #!/usr/bin/env bash
-# The main job, as far as the pipeline exists: start the demo profile under the process
-# manager with recording on (the paper's stairs in real time, the robot balancing under
-# whole_body_ctrl), ask contact_planner for the stairs climb with the handrail from the scene's
-# task file, show the services' health, stop, and summarise the recording. Executing the climb
-# in closed loop is still open (issue #6).
+# The main job: the paper's experiment (Sec. VII) in simulation. Start the demo profile under the
+# process manager with recording on (bullet_sim on the paper's stairs in real time, the robot
+# balancing under whole_body_ctrl), ask contact_planner for the climb with the handrail from the
+# scene's task file, let the controller execute it (minutes of motion: the plan is quasi-static),
+# stop, and write the report (planned versus executed CoM, contact forces, torques against their
+# limits) under out/demo.
 set -euo pipefail
 ROOT=$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)
 MC="$ROOT/scripts/mc"
@@ -19,8 +20,21 @@ sleep 2
 # the simulation ran before the controller was up: start the robot again from the scene, balanced
 "$BUILD/services/tools/mc_tool" reset
 sleep 1
-"$BUILD/services/tools/mc_tool" plan --timeout 90 | tee "$OUT/plan.txt" || echo "mc: the plan request failed (see above)" >&2
-sleep "${MC_DEMO_SECONDS:-3}"
+"$BUILD/services/tools/mc_tool" plan --timeout 120 | tee "$OUT/plan.txt" || { echo "mc: the plan request failed" >&2; exit 1; }
+# follow the execution until the controller is done, holds, or went back to plain balancing
+sleep 3
+deadline=$(( $(date +%s) + ${MC_DEMO_TIMEOUT:-900} ))
+while :; do
+  line=$("$BUILD/services/tools/mc_tool" status --timeout 1.5 | grep '^whole_body_ctrl' || true)
+  case "$line" in
+    *done*) echo "mc: the climb is done"; break ;;
+    *held*|*balancing\ on*) echo "mc: the controller is not following the plan: $line" >&2; break ;;
+  esac
+  [ "$(date +%s)" -lt "$deadline" ] || { echo "mc: the climb did not finish in time" >&2; break; }
+  echo "mc: climbing... ${line:-(no status)}" | cut -c 1-150
+  sleep 15
+done
+sleep "${MC_DEMO_SECONDS:-2}"
 MC_STATUS_WAIT=2 "$MC" status | tee "$OUT/status.txt"
 "$MC" down
 trap - EXIT
@@ -32,6 +46,7 @@ log=$(comm -13 <(echo "$before" | sort) <(ls "$LOGS"/*.lcmlog | sort) | tail -n 
   echo "messages per channel:"
   "$BUILD/services/tools/mc_tool" logdump "$log" | awk '{n[$1]++} END {for (c in n) printf "  %-20s %d\n", c, n[c]}' | sort
 } | tee "$OUT/summary.txt"
+"$BUILD/services/tools/mc_report" "$log" "$OUT" | tee -a "$OUT/summary.txt"
 echo
-echo "demo report: $OUT/summary.txt"
-echo "replay it:   scripts/mc replay $log --only model_publisher   (with the live service running)"
+echo "demo report: $OUT/index.html (plots and CSV files in $OUT)"
+echo "replay it:   scripts/mc replay $log --only whole_body_ctrl   (with the live service running)"

@@ -3,6 +3,4 @@ feet: [l_sole, r_sole]
 grasp_target: handrail
 max_state_age: 0.005   # [s]
 max_com_error: 0.05    # [m] -> HOLD
-# The demo balances and plans; executing the stairs plan in closed loop is still open (issue #6):
-# the first reach of the hand to the rail destabilises the robot in simulation.
-follow_plans: false
+follow_plans: true     # execute the WHOLE_BODY_PLANs of contact_planner

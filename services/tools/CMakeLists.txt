@@ -1,2 +1,5 @@
 add_executable(mc_tool mc_tool.cpp)
 target_link_libraries(mc_tool PRIVATE mc_lcmtypes)
+
+add_executable(mc_report mc_report.cpp)
+target_link_libraries(mc_report PRIVATE mc_convert)
