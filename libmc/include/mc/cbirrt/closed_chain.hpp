@@ -66,8 +66,8 @@ class ChainValidity {
   // around its rail; a foot within `near` of one of these contacts may touch anything to within
   // `depth`, and elsewhere keeps `clearance` from everything (a swing foot that grazes a step
   // edge in the plan hits it under any tracking error).
-  void allow_free(const std::vector<Contact>& contacts, double depth = 0.002, double clearance = 0.015,
-                  double near = 0.04);
+  void allow_free(const std::vector<Contact>& contacts, double depth = 0.002, double clearance = 0.01,
+                  double near = 0.05);
 
  private:
   const Model& model_;
