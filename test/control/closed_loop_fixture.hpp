@@ -2,6 +2,8 @@
 // by tick at 1 kHz (the services do the same over LCM).
 #pragma once
 
+#include <cstdio>
+#include <cstdlib>
 #include <functional>
 #include <map>
 
@@ -113,7 +115,11 @@ struct ClosedLoop {
         const Vec3 p = frame_pose(model, d, model.frame(b.contact.end_effector)).p;
         const auto it = anchor.find(b.contact.label);
         still[b.contact.label] = it == anchor.end() ? p : it->second;
-        r.max_slide = std::max(r.max_slide, (p - still[b.contact.label]).norm());
+        const double slide = (p - still[b.contact.label]).norm();
+        if (slide > r.max_slide && std::getenv("MC_TRACE_SLIDE") && slide > 0.01)
+          std::fprintf(stderr, "t %.2f %s slides %.3f m (load %.2f)\n", follower.time(), b.contact.label.c_str(), slide,
+                       b.load_scale);
+        r.max_slide = std::max(r.max_slide, slide);
       }
       anchor = still;
       const BalanceOutput& out = controller.compute(st.config, st.nu, reference);

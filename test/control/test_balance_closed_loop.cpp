@@ -105,5 +105,43 @@ TEST(BalanceClosedLoop, ClimbsThePaperStairsWithTheHandrail) {
               r.max_com_error);
 }
 
+// Building stairs: 0.15 m risers, 0.28 m treads, the rail rising along them. Open (issue #6):
+// the robot climbs without falling (CoM error < 2 cm) but at t = 181 s of the 242 s plan the
+// right sole on the third step slips 17 cm. Run it with `test_control --gtest_also_run_disabled_tests`
+// (MC_TRACE_SLIDE=1 prints every slide beyond 1 cm as it happens).
+TEST(BalanceClosedLoop, DISABLED_ClimbsTheBuildingStairsWithTheHandrail) {
+  testing::ClosedLoop loop("stairs_building");
+  const ContactSet feet = loop.current_feet();
+  std::vector<Contact> steps, hands;
+  for (int i = 1; i <= 3; ++i)
+    for (const bool left : {true, false}) {
+      Contact c = testing::sole_contact(left ? "l_sole" : "r_sole", (left ? "L" : "R") + std::to_string(i + 1));
+      c.pose.p = Vec3(0.39 + 0.28 * (i - 1), left ? 0.095 : -0.095, 0.15 * i);
+      steps.push_back(c);
+    }
+  for (double x : {0.20, 0.60, 1.00}) {
+    Contact h = testing::rail_contact("H" + std::to_string(hands.size() + 1), x);
+    h.pose.p = Vec3(x, 0.55, 0.9 + 0.15 / 0.28 * x);  // config/scenes/stairs_building.yaml
+    hands.push_back(h);
+  }
+  std::vector<Obstacle> obstacles;
+  for (const auto& sh : loop.scene.shapes) {
+    Obstacle o;
+    o.name = sh.name, o.pose = sh.pose, o.size = sh.size;
+    o.type = sh.type == SceneShape::Type::kBox ? Obstacle::Type::kBox : Obstacle::Type::kCylinder;
+    obstacles.push_back(o);
+  }
+  const SequencePlan plan = plan_for(loop, build_contact_sequence(feet, steps, hands), obstacles);
+  ASSERT_TRUE(plan.ok) << plan.message;
+  const auto r = loop.follow(plan);
+  EXPECT_FALSE(r.fell);
+  EXPECT_EQ(r.failure, "");
+  EXPECT_LT((r.final_left.p - steps[4].pose.p).norm(), 0.03);
+  EXPECT_LT((r.final_right.p - steps[5].pose.p).norm(), 0.03);
+  EXPECT_LT(r.max_slide, 0.015);
+  std::printf("building climb: %.1f s of motion, max slide %.4f m, max CoM error %.4f m\n", plan.duration, r.max_slide,
+              r.max_com_error);
+}
+
 }  // namespace
 }  // namespace mc
