@@ -6,11 +6,18 @@ URL_A="udpm://239.255.76.67:7733?ttl=0"
 URL_B="udpm://239.255.76.67:7734?ttl=0"
 URL_C="udpm://239.255.76.67:7735?ttl=0"
 
-# record LOG URL: starts lcm-logger and waits until it listens
+# record LOG URL: starts lcm-logger and waits until it listens (its UDP port is bound: LCM
+# subscribes right after; a fixed sleep was not enough on a loaded machine)
 record() {
+  local port=${2##*:}
+  port=${port%%\?*}
   lcm-logger --quiet --lcm-url="$2" "$1" &
   PIDS+=($!)
-  sleep 0.5
+  for _ in $(seq 100); do
+    ss -uln | grep -q ":$port " && break
+    sleep 0.05
+  done
+  sleep 0.3
 }
 stop_recording() { kill -INT "${PIDS[-1]}"; wait "${PIDS[-1]}" || true; }
 
