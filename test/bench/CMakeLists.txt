@@ -50,6 +50,12 @@ target_include_directories(bench_control PRIVATE ${PROJECT_SOURCE_DIR}/test/cont
 target_compile_definitions(bench_control PRIVATE MC_CONFIG_DIR="${MC_CONFIG_DIR}")
 mc_benchmark(lines $<TARGET_FILE:bench_control>)
 
+add_executable(bench_climb bench_climb.cpp)
+target_link_libraries(bench_climb PRIVATE mc_control mc_sim)
+target_include_directories(bench_climb PRIVATE ${PROJECT_SOURCE_DIR}/test/control ${PROJECT_SOURCE_DIR}/test/support)
+target_compile_definitions(bench_climb PRIVATE MC_CONFIG_DIR="${MC_CONFIG_DIR}")
+mc_benchmark(lines $<TARGET_FILE:bench_climb>)
+
 get_property(manifest GLOBAL PROPERTY MC_BENCH_MANIFEST)
 list(JOIN manifest "\n" manifest)
 file(GENERATE OUTPUT ${PROJECT_BINARY_DIR}/bench/manifest.txt CONTENT "${manifest}\n")

@@ -39,11 +39,24 @@ struct ClosedLoop {
   double fell_height = 0.5;  // [m] the pelvis below this: fallen
 
   explicit ClosedLoop(const std::string& scene_name)
+      : ClosedLoop(load_scene(std::string(MC_CONFIG_DIR) + "/scenes/" + scene_name + ".yaml")) {}
+  explicit ClosedLoop(Scene world)
       : model(load_urdf_file(std::string(MC_CONFIG_DIR) + "/robots/toro/toro.urdf")),
-        scene(load_scene(std::string(MC_CONFIG_DIR) + "/scenes/" + scene_name + ".yaml")),
+        scene(std::move(world)),
         sim(model, scene, sim_config()),
         controller(model) {
     sim.reset();
+  }
+
+  std::vector<Obstacle> obstacles() const {
+    std::vector<Obstacle> out;
+    for (const auto& sh : scene.shapes) {
+      Obstacle o;
+      o.name = sh.name, o.pose = sh.pose, o.size = sh.size;
+      o.type = sh.type == SceneShape::Type::kBox ? Obstacle::Type::kBox : Obstacle::Type::kCylinder;
+      out.push_back(o);
+    }
+    return out;
   }
 
   // Both feet balancing, the current CoM, hip and posture as the reference.

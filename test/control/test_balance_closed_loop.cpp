@@ -124,14 +124,7 @@ TEST(BalanceClosedLoop, DISABLED_ClimbsTheBuildingStairsWithTheHandrail) {
     h.pose.p = Vec3(x, 0.55, 0.9 + 0.15 / 0.28 * x);  // config/scenes/stairs_building.yaml
     hands.push_back(h);
   }
-  std::vector<Obstacle> obstacles;
-  for (const auto& sh : loop.scene.shapes) {
-    Obstacle o;
-    o.name = sh.name, o.pose = sh.pose, o.size = sh.size;
-    o.type = sh.type == SceneShape::Type::kBox ? Obstacle::Type::kBox : Obstacle::Type::kCylinder;
-    obstacles.push_back(o);
-  }
-  const SequencePlan plan = plan_for(loop, build_contact_sequence(feet, steps, hands), obstacles);
+  const SequencePlan plan = plan_for(loop, build_contact_sequence(feet, steps, hands), loop.obstacles());
   ASSERT_TRUE(plan.ok) << plan.message;
   const auto r = loop.follow(plan);
   EXPECT_FALSE(r.fell);
