@@ -46,7 +46,7 @@ mc_benchmark(lines $<TARGET_FILE:bench_plan>)
 
 add_executable(bench_control bench_control.cpp)
 target_link_libraries(bench_control PRIVATE mc_control mc_sim)
-target_include_directories(bench_control PRIVATE ${PROJECT_SOURCE_DIR}/test/control)
+target_include_directories(bench_control PRIVATE ${PROJECT_SOURCE_DIR}/test/control ${PROJECT_SOURCE_DIR}/test/support)
 target_compile_definitions(bench_control PRIVATE MC_CONFIG_DIR="${MC_CONFIG_DIR}")
 mc_benchmark(lines $<TARGET_FILE:bench_control>)
 

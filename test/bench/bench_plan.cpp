@@ -13,14 +13,7 @@
 namespace {
 
 std::vector<mc::Obstacle> obstacles(const std::string& scene) {
-  std::vector<mc::Obstacle> out;
-  for (const auto& s : mc::load_scene(std::string(MC_CONFIG_DIR) + "/scenes/" + scene + ".yaml").shapes) {
-    mc::Obstacle o;
-    o.name = s.name, o.pose = s.pose, o.size = s.size;
-    o.type = s.type == mc::SceneShape::Type::kBox ? mc::Obstacle::Type::kBox : mc::Obstacle::Type::kCylinder;
-    out.push_back(o);
-  }
-  return out;
+  return mc::testing::scene_obstacles(mc::load_scene(std::string(MC_CONFIG_DIR) + "/scenes/" + scene + ".yaml"));
 }
 
 // Feet side by side on each tread; hand candidates along the rail.

@@ -13,6 +13,7 @@
 #include "mc/model/urdf_loader.hpp"
 #include "mc/plan/sequence_planner.hpp"
 #include "scene.hpp"
+#include "scene_obstacles.hpp"
 #include "sim_world.hpp"
 
 namespace mc::testing {
@@ -48,16 +49,7 @@ struct ClosedLoop {
     sim.reset();
   }
 
-  std::vector<Obstacle> obstacles() const {
-    std::vector<Obstacle> out;
-    for (const auto& sh : scene.shapes) {
-      Obstacle o;
-      o.name = sh.name, o.pose = sh.pose, o.size = sh.size;
-      o.type = sh.type == SceneShape::Type::kBox ? Obstacle::Type::kBox : Obstacle::Type::kCylinder;
-      out.push_back(o);
-    }
-    return out;
-  }
+  std::vector<Obstacle> obstacles() const { return scene_obstacles(scene); }
 
   // Both feet balancing, the current CoM, hip and posture as the reference.
   void hold_current_stance() {

@@ -9,18 +9,12 @@
 #include "mc/model/kinematics.hpp"
 #include "mc/stance/hierarchical_ik.hpp"
 #include "scene.hpp"
+#include "scene_obstacles.hpp"
 
 namespace mc::testing {
 
 inline std::vector<Obstacle> stairs_obstacles() {
-  std::vector<Obstacle> out;
-  for (const auto& s : load_scene(std::string(MC_CONFIG_DIR) + "/scenes/stairs_paper.yaml").shapes) {
-    Obstacle o;
-    o.name = s.name, o.pose = s.pose, o.size = s.size;
-    o.type = s.type == SceneShape::Type::kBox ? Obstacle::Type::kBox : Obstacle::Type::kCylinder;
-    out.push_back(o);
-  }
-  return out;
+  return scene_obstacles(load_scene(std::string(MC_CONFIG_DIR) + "/scenes/stairs_paper.yaml"));
 }
 
 inline Contact foot_contact(const std::string& ee, const std::string& label, const Vec3& p, double yaw = 0) {
