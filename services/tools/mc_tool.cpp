@@ -43,6 +43,13 @@ const char* state_name(int8_t s) {
   return "?";
 }
 
+// Whether LCM opened; says why not.
+bool usable(lcm::LCM& lcm) {
+  if (lcm.good()) return true;
+  std::fprintf(stderr, "mc_tool: cannot open LCM (run scripts/mc setup)\n");
+  return false;
+}
+
 int status(int argc, char** argv) {
   double timeout = 1.5;
   std::string url;
@@ -56,10 +63,7 @@ int status(int argc, char** argv) {
       return usage();
   }
   lcm::LCM lcm(url);
-  if (!lcm.good()) {
-    std::fprintf(stderr, "mc_tool: cannot open LCM (run scripts/mc setup)\n");
-    return 1;
-  }
+  if (!usable(lcm)) return 1;
   struct Seen {
     mc::service_status_t msg;
     std::chrono::steady_clock::time_point at;
@@ -128,10 +132,7 @@ int reset(int argc, char** argv) {
       return usage();
   }
   lcm::LCM lcm(url);
-  if (!lcm.good()) {
-    std::fprintf(stderr, "mc_tool: cannot open LCM (run scripts/mc setup)\n");
-    return 1;
-  }
+  if (!usable(lcm)) return 1;
   mc::sim_command_t c{};
   c.command = mc::sim_command_t::RESET;
   c.base_pose.orientation[0] = 1;
@@ -156,10 +157,7 @@ int plan(int argc, char** argv) {
       return usage();
   }
   lcm::LCM lcm(url);
-  if (!lcm.good()) {
-    std::fprintf(stderr, "mc_tool: cannot open LCM (run scripts/mc setup)\n");
-    return 1;
-  }
+  if (!usable(lcm)) return 1;
   struct Ctx {
     int64_t id = 0;
     bool done = false, planner_up = false;
