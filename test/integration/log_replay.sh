@@ -34,9 +34,12 @@ n_types=$(grep -l -E '^\s*int64_t utime;' "$MC_ROOT"/lcmtypes/*.lcm | wc -l)
 [ "$(grep -c -v '^TEST_' "$TMP/a.txt")" = "$n_channels" ] || fail "the log lacks pipeline channels: $(cat "$TMP/a.txt")"
 [ "$(grep -c '^TEST_' "$TMP/a.txt")" = $((4 * n_types)) ] || fail "the log lacks test messages: $(cat "$TMP/a.txt")"
 
+# Replays run at the recorded pace: at 20x the 1 ms spacing became a burst, and a logger delayed
+# by a loaded machine can overflow LCM's default 30-message subscription queue (CI lost 7 in a row).
+
 # 2. lcm-logplayer replays it byte for byte (channel, size and payload hash of every event, in order)
 record "$TMP/b.lcmlog" "$URL_B"
-lcm-logplayer --lcm-url="$URL_B" -s 20 "$TMP/a.lcmlog"
+lcm-logplayer --lcm-url="$URL_B" -s 1 "$TMP/a.lcmlog"
 sleep 0.5
 stop_recording
 "$MC_TOOL" logdump "$TMP/b.lcmlog" >"$TMP/b.txt"
@@ -45,7 +48,7 @@ pass "lcm-logplayer replayed $(wc -l <"$TMP/a.txt") events byte for byte"
 
 # 3. mc replay --only bullet_sim leaves out EST_ROBOT_STATE, SCENE and MC_STATUS
 record "$TMP/c.lcmlog" "$URL_C"
-LCM_DEFAULT_URL="$URL_C" "$MC_ROOT/scripts/mc" replay "$TMP/a.lcmlog" --only bullet_sim --speed 20
+LCM_DEFAULT_URL="$URL_C" "$MC_ROOT/scripts/mc" replay "$TMP/a.lcmlog" --only bullet_sim --speed 1
 sleep 0.5
 stop_recording
 "$MC_TOOL" logdump "$TMP/c.lcmlog" >"$TMP/c.txt"
