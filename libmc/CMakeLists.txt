@@ -44,6 +44,7 @@ target_include_directories(mc_plan PUBLIC include)
 target_link_libraries(mc_plan PUBLIC mc_stance mc_cbirrt)
 
 # Multi-contact balancing (Sec. VI, eqs. 23-28) and plan references.
-add_library(mc_control src/control/balance_controller.cpp src/control/plan_reference.cpp src/control/plan_follower.cpp)
+add_library(mc_control src/control/balance_controller.cpp src/control/plan_reference.cpp src/control/plan_follower.cpp
+  src/control/supervisor.cpp)
 target_include_directories(mc_control PUBLIC include)
 target_link_libraries(mc_control PUBLIC mc_force mc_plan)

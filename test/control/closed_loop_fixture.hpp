@@ -15,6 +15,7 @@
 #include "scene.hpp"
 #include "scene_obstacles.hpp"
 #include "sim_world.hpp"
+#include "stairs_fixture.hpp"
 
 namespace mc::testing {
 
@@ -81,6 +82,15 @@ struct ClosedLoop {
     double max_com_error = 0;      // [m]
     Pose final_left, final_right;  // sole poses at the end
   };
+
+  // The planner's plan for `seq` from the robot's current configuration.
+  SequencePlan plan(const ContactSequence& seq, const std::vector<Obstacle>& obstacles) {
+    CollisionChecker checker(model, obstacles, Configuration::neutral(model));
+    SequencePlanOptions o;
+    o.stance = toro_stance_options();
+    Data d(model);
+    return plan_sequence(model, &checker, seq, to_com_configuration(model, d, sim.state().config), o);
+  }
 
   // Feet where the robot stands now, as contacts L1, R1.
   ContactSet current_feet() {

@@ -58,20 +58,12 @@ TEST(BalanceClosedLoop, ShiftsTheCoMOverEachFootAndBack) {
   }
 }
 
-SequencePlan plan_for(testing::ClosedLoop& loop, const ContactSequence& seq, const std::vector<Obstacle>& obstacles) {
-  CollisionChecker checker(loop.model, obstacles, Configuration::neutral(loop.model));
-  SequencePlanOptions o;
-  o.stance = testing::toro_stance_options();
-  Data d(loop.model);
-  return plan_sequence(loop.model, &checker, seq, to_com_configuration(loop.model, d, loop.sim.state().config), o);
-}
-
 TEST(BalanceClosedLoop, LiftsAFootAndPlacesItOnTheFirstStep) {
   testing::ClosedLoop loop("stairs_paper");
   const ContactSet feet = loop.current_feet();
   Contact l2 = testing::sole_contact("l_sole", "L2");
   l2.pose.p = Vec3(0.36, feet[0].pose.p.y(), 0.05);
-  const SequencePlan plan = plan_for(loop, build_contact_sequence(feet, {l2}, {}), testing::stairs_obstacles());
+  const SequencePlan plan = loop.plan(build_contact_sequence(feet, {l2}, {}), testing::stairs_obstacles());
   ASSERT_TRUE(plan.ok) << plan.message;
   const auto r = loop.follow(plan);
   EXPECT_FALSE(r.fell);
@@ -91,7 +83,7 @@ TEST(BalanceClosedLoop, ClimbsThePaperStairsWithTheHandrail) {
       steps.push_back(c);
     }
   for (double x : {0.20, 0.64, 1.08}) hands.push_back(testing::rail_contact("H" + std::to_string(hands.size() + 1), x));
-  const SequencePlan plan = plan_for(loop, build_contact_sequence(feet, steps, hands), testing::stairs_obstacles());
+  const SequencePlan plan = loop.plan(build_contact_sequence(feet, steps, hands), testing::stairs_obstacles());
   ASSERT_TRUE(plan.ok) << plan.message;
   const auto r = loop.follow(plan);
   EXPECT_FALSE(r.fell);
@@ -124,7 +116,7 @@ TEST(BalanceClosedLoop, DISABLED_ClimbsTheBuildingStairsWithTheHandrail) {
     h.pose.p = Vec3(x, 0.55, 0.9 + 0.15 / 0.28 * x);  // config/scenes/stairs_building.yaml
     hands.push_back(h);
   }
-  const SequencePlan plan = plan_for(loop, build_contact_sequence(feet, steps, hands), loop.obstacles());
+  const SequencePlan plan = loop.plan(build_contact_sequence(feet, steps, hands), loop.obstacles());
   ASSERT_TRUE(plan.ok) << plan.message;
   const auto r = loop.follow(plan);
   EXPECT_FALSE(r.fell);

@@ -12,7 +12,9 @@
 #include "mc/channels.hpp"
 #include "mc/controller_status_t.hpp"
 #include "mc/robot_state_t.hpp"
+#include "mc/service_status_t.hpp"
 #include "mc/sim_command_t.hpp"
+#include "mc/whole_body_plan_t.hpp"
 
 namespace {
 
@@ -30,8 +32,14 @@ struct Client {
   mc::controller_status_t status{};
   int statuses = 0;
   mc::robot_state_t state{};
-  double max_com_error = 0;
+  std::vector<std::string> reports;  // MC_STATUS messages of whole_body_ctrl
   explicit Client(const std::string& url) : lcm(url) {
+    lcm.subscribeFunction<mc::service_status_t, Client*>(
+        mc::channels::MC_STATUS,
+        [](const lcm::ReceiveBuffer*, const std::string&, const mc::service_status_t* s, Client* c) {
+          if (s->name == "whole_body_ctrl") c->reports.push_back(s->message);
+        },
+        this);
     lcm.subscribeFunction<mc::controller_status_t, Client*>(
         mc::channels::CONTROLLER_STATUS,
         [](const lcm::ReceiveBuffer*, const std::string&, const mc::controller_status_t* s, Client* c) {
@@ -48,6 +56,11 @@ struct Client {
     const auto end = Clock::now() + std::chrono::duration<double>(timeout);
     while (!pred() && Clock::now() < end) lcm.handleTimeout(10);
     return pred();
+  }
+  bool reported(const std::string& part) const {
+    for (const auto& r : reports)
+      if (r.find(part) != std::string::npos) return true;
+    return false;
   }
   double com_error() const {
     return std::sqrt(status.com_error[0] * status.com_error[0] + status.com_error[1] * status.com_error[1] +
@@ -117,6 +130,35 @@ TEST(WholeBodyCtrlUdp, BalancesInLockstepAndRecoversFromAPush) {
 // The same paced by the wall clock, on the paper's stairs scene (commands arrive a tick late).
 TEST(WholeBodyCtrlUdp, BalancesInRealTimeOnTheStairsSceneAndRecoversFromAPush) {
   balance_and_push("udpm://239.255.76.67:7782?ttl=0", "stairs_paper", "realtime");
+}
+
+// bullet_sim publishing its state at 100 Hz: every state comes 10 ms after the previous one,
+// beyond max_state_age (5 ms), and the controller damps and says why on CONTROLLER_STATUS and
+// MC_STATUS. A plan for another robot is refused with the reason on MC_STATUS.
+TEST(WholeBodyCtrlUdp, DampsOnLateStatesAndRefusesAPlanForAnotherRobotSayingWhy) {
+  const std::string url = "udpm://239.255.76.67:7783?ttl=0";
+  Client client(url);
+  const std::string urdf = std::string(MC_CONFIG_DIR) + "/robots/toro/toro.urdf";
+  ChildProcess ctrl({MC_WHOLE_BODY_CTRL, "--lcm-url", url, "--config", write("ctrl_late", "status_every: 1\n")});
+  ChildProcess models(
+      {MC_MODEL_PUBLISHER, "--lcm-url", url, "--config", write("models_late", "urdf: " + urdf + "\nrate: 5\n")});
+  ChildProcess sim({MC_BULLET_SIM, "--lcm-url", url, "--config",
+                    write("sim_late", "urdf: " + urdf + "\nscene: " + MC_CONFIG_DIR +
+                                          "/scenes/flat.yaml\nmode: realtime\nstate_rate: 100\n")});
+  ASSERT_TRUE(client.wait([&] { return client.status.mode == mc::controller_status_t::DAMPING; }, 30))
+      << "mode " << int(client.status.mode) << ": " << client.status.message;
+  EXPECT_EQ(client.status.message, "state 10.0 ms after the previous one (at most 5.0): damping");
+  EXPECT_TRUE(client.wait([&] { return client.reported("state 10.0 ms after the previous one"); }, 5));
+
+  mc::whole_body_plan_t plan{};
+  plan.request_id = 5;
+  plan.robot_name = "atlas";
+  plan.status = mc::whole_body_plan_t::OK;
+  client.lcm.publish(mc::channels::WHOLE_BODY_PLAN, &plan);
+  EXPECT_TRUE(
+      client.wait([&] { return client.reported("plan 5 refused: plan for robot 'atlas', the model is 'toro'"); }, 5));
+  EXPECT_EQ(client.status.mode, mc::controller_status_t::DAMPING) << "the refused plan changed the mode";
+  EXPECT_EQ(ctrl.stop(), 0);
 }
 
 }  // namespace

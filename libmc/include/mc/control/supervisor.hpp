@@ -1,0 +1,97 @@
+// The safety supervisor around the balancing controller: which reference it tracks at each
+// tick, and when to stop trusting the plan or the state (issue #6, "Safety").
+//   IDLE       nothing ticked yet
+//   BALANCING  both feet balancing, holding the stance the robot was in when the state started
+//   FOLLOWING  a plan, in plan time; its final stance is held once it is done
+//   HOLD       plan time frozen: the force distribution (26) left a residual beyond
+//              max_qp_residual, or the CoM or an interaction end effector is off by more than
+//              its bound. The robot balances on the contacts of that instant; a new plan may
+//              take over.
+//   DAMPING    a state arrived more than max_state_age after the previous one: joint damping
+//              only, for that tick. After a gap beyond max_outage a plan is held (HOLD), and
+//              without one the stance is taken again where the robot is. State time going
+//              backwards (a simulator reset) drops the plan and takes the stance again.
+// No LCM here: the service feeds it states and plans and publishes what it returns.
+#pragma once
+
+#include <cstdint>
+#include <memory>
+#include <string>
+#include <vector>
+
+#include "mc/control/balance_controller.hpp"
+#include "mc/control/plan_follower.hpp"
+
+namespace mc {
+
+enum class ControlMode : int8_t { kIdle, kBalancing, kFollowing, kHold, kDamping };
+
+struct SupervisorConfig {
+  std::vector<std::string> feet{"l_sole", "r_sole"};  // balancing without a plan
+  double foot_friction = 0.7;
+  Eigen::Vector2d foot_rect_min{-0.09, -0.045}, foot_rect_max{0.09, 0.045};  // eq. (9) [m]
+  double max_state_age = 0.005;                                              // [s]
+  double max_outage = 0.1;                                                   // [s]
+  double damping = 5.0;                                                      // [N m s/rad]
+  double max_com_error = 0.05;                                               // [m]
+  double max_interaction_error = 0.05;                                       // [m]
+  double max_qp_residual = 5.0;                                              // [N]
+  double max_plan_start_error = 0.03;  // [m] CoM of the plan's first waypoint to the robot's
+  double plan_blend_time = 2.0;        // [s] see start_from()
+};
+
+// What one tick commands.
+struct ControlTick {
+  Eigen::VectorXd tau;                          // joint torques
+  std::vector<GraspEvent> events;               // grasps and releases due now
+  const BalanceReference* reference = nullptr;  // tracked this tick (null when damping)
+  const BalanceOutput* output = nullptr;        // the controller's (null when damping)
+  int phase = -1, contact_set = -1;             // of the plan, when following
+};
+
+class Supervisor {
+ public:
+  Supervisor(const Model& model, SupervisorConfig config, BalanceGains gains = {});
+
+  // Takes plan `id` over from the next tick on, blended from the current posture. Returns an
+  // empty string, or why the plan was refused (and nothing changes).
+  std::string follow(const SequencePlan& plan, int64_t id);
+
+  // One tick for the state measured at `time` [s] (configuration, nu = (v_b, w_b, qdot)).
+  const ControlTick& tick(double time, const Configuration& config, const Eigen::VectorXd& nu);
+
+  ControlMode mode() const { return mode_; }
+  const std::string& message() const { return message_; }
+  // Whether mode or message changed since the last call (a service reports each change once).
+  bool take_change();
+
+  const PlanFollower* follower() const { return follower_.get(); }
+  int64_t plan_id() const { return plan_id_; }
+  const SupervisorConfig& config() const { return config_; }
+  const BalanceController& controller() const { return controller_; }
+
+ private:
+  void set_mode(ControlMode mode, const std::string& why);
+  void take_stance(const Configuration& config);
+  void check_tracking(const BalanceOutput& out);
+
+  const Model& model_;
+  SupervisorConfig config_;
+  BalanceController controller_;
+  Data data_;
+  std::unique_ptr<PlanFollower> follower_;
+  int64_t plan_id_ = -1;
+  BalanceReference stance_;  // BALANCING reference
+  bool has_stance_ = false;
+  bool has_time_ = false;
+  double last_time_ = 0;
+  Configuration current_;
+  ControlMode mode_ = ControlMode::kIdle;
+  std::string message_ = "waiting for the first state";
+  bool changed_ = false;
+  ControlTick tick_;
+};
+
+const char* to_string(ControlMode mode);
+
+}  // namespace mc

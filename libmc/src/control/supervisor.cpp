@@ -1,0 +1,151 @@
+#include "mc/control/supervisor.hpp"
+
+#include <cstdio>
+
+namespace mc {
+
+namespace {
+
+std::string fmt(const char* format, double value) {
+  char buf[64];
+  std::snprintf(buf, sizeof buf, format, value);
+  return buf;
+}
+
+}  // namespace
+
+const char* to_string(ControlMode mode) {
+  switch (mode) {
+    case ControlMode::kIdle: return "idle";
+    case ControlMode::kBalancing: return "balancing";
+    case ControlMode::kFollowing: return "following";
+    case ControlMode::kHold: return "hold";
+    case ControlMode::kDamping: return "damping";
+  }
+  return "?";
+}
+
+Supervisor::Supervisor(const Model& model, SupervisorConfig config, BalanceGains gains)
+    : model_(model), config_(std::move(config)), controller_(model, gains), data_(model) {
+  if (config_.feet.empty()) throw std::invalid_argument("supervisor: no feet to balance on");
+  for (const auto& f : config_.feet)
+    if (model_.frame_index(f) < 0) throw std::invalid_argument("supervisor: no frame '" + f + "' in " + model_.name);
+}
+
+bool Supervisor::take_change() {
+  const bool c = changed_;
+  changed_ = false;
+  return c;
+}
+
+void Supervisor::set_mode(ControlMode mode, const std::string& why) {
+  if (mode == mode_ && why == message_) return;
+  mode_ = mode, message_ = why, changed_ = true;
+}
+
+std::string Supervisor::follow(const SequencePlan& plan, int64_t id) {
+  const std::string name = "plan " + std::to_string(id) + " refused: ";
+  if (!has_stance_) return name + "not balancing yet";
+  if (plan.waypoints.empty()) return name + "no waypoints";
+  for (const auto& w : plan.waypoints)
+    if (w.y.q.size() != model_.nq() || w.config.q.size() != model_.nq())
+      return name + "waypoints with " + std::to_string(w.y.q.size()) + " joints, the model has " +
+             std::to_string(model_.nq());
+  for (const auto& set : plan.sequence)
+    for (const auto& c : set)
+      if (model_.frame_index(c.end_effector) < 0)
+        return name + "contact " + c.label + " on '" + c.end_effector + "', no frame of " + model_.name;
+  const ComConfiguration now = to_com_configuration(model_, data_, current_);
+  const double off = (plan.waypoints.front().y.com - now.com).norm();
+  if (off > config_.max_plan_start_error)
+    return name + "it starts " + fmt("%.3f", off) + " m from the current CoM (at most " +
+           fmt("%.3f", config_.max_plan_start_error) + ")";
+  follower_ = std::make_unique<PlanFollower>(model_, start_from(model_, plan, current_, config_.plan_blend_time));
+  plan_id_ = id;
+  set_mode(ControlMode::kFollowing, "following plan " + std::to_string(id));
+  return "";
+}
+
+void Supervisor::take_stance(const Configuration& config) {
+  const ComConfiguration y = to_com_configuration(model_, data_, config);
+  stance_ = BalanceReference{};
+  stance_.com = y.com, stance_.hip_rotation = y.base_rotation, stance_.q = y.q;
+  for (const auto& f : config_.feet) {
+    BalanceReference::Balancing b;
+    b.contact.end_effector = f, b.contact.label = f;
+    b.contact.friction = config_.foot_friction, b.contact.min_normal_force = 10;
+    b.contact.rect_min = config_.foot_rect_min, b.contact.rect_max = config_.foot_rect_max;
+    b.desired = Eigen::VectorXd::Zero(6);
+    b.desired[2] = model_.total_mass * 9.81 / static_cast<double>(config_.feet.size());
+    stance_.balancing.push_back(b);
+  }
+  has_stance_ = true;
+}
+
+void Supervisor::check_tracking(const BalanceOutput& out) {
+  std::string why;
+  if (!out.ok() && out.qp_residual > config_.max_qp_residual)
+    why = "force distribution (26) cannot produce the compliance wrench: residual " + fmt("%.1f", out.qp_residual) +
+          " N (at most " + fmt("%.1f", config_.max_qp_residual) + ")" + (out.message.empty() ? "" : ": " + out.message);
+  if (out.com_error.norm() > config_.max_com_error) why = "CoM error " + fmt("%.3f", out.com_error.norm()) + " m";
+  if (out.max_interaction_error > config_.max_interaction_error)
+    why = "interaction error " + fmt("%.3f", out.max_interaction_error) + " m";
+  if (why.empty()) return;
+  follower_->hold(true);
+  set_mode(ControlMode::kHold,
+           "plan " + std::to_string(plan_id_) + " held at " + fmt("%.3f", follower_->time()) + " s: " + why);
+}
+
+const ControlTick& Supervisor::tick(double time, const Configuration& config, const Eigen::VectorXd& nu) {
+  current_ = config;
+  tick_.events.clear();
+  tick_.reference = nullptr, tick_.output = nullptr;
+  tick_.phase = tick_.contact_set = -1;
+  const double gap = has_time_ ? time - last_time_ : 0.0;
+  has_time_ = true, last_time_ = time;
+  if (gap < 0) {  // the state's clock went back (a simulator reset): start over
+    has_stance_ = false;
+    follower_.reset();
+  }
+  if (gap > config_.max_state_age) {
+    std::string what;
+    if (gap > config_.max_outage && follower_) {  // the contacts of this instant, frozen
+      follower_->hold(true);
+      what = "; plan " + std::to_string(plan_id_) + " held";
+    } else if (gap > config_.max_outage) {  // the robot may have moved: re-take the stance
+      has_stance_ = false;
+      what = "; the stance will be taken again";
+    }
+    set_mode(ControlMode::kDamping, "state " + fmt("%.1f", gap * 1e3) + " ms after the previous one (at most " +
+                                        fmt("%.1f", config_.max_state_age * 1e3) + "): damping" + what);
+    tick_.tau = -config_.damping * nu.tail(model_.nq());
+    return tick_;
+  }
+  if (!has_stance_) {
+    take_stance(config);
+    set_mode(ControlMode::kBalancing, std::string(gap < 0 ? "state time went back (a reset): " : "") + "balancing on " +
+                                          std::to_string(config_.feet.size()) + " feet");
+  } else if (mode_ == ControlMode::kDamping) {
+    const bool held = follower_ && follower_->holding();
+    set_mode(follower_ ? (held ? ControlMode::kHold : ControlMode::kFollowing) : ControlMode::kBalancing,
+             "state flows again" +
+                 (held ? "; plan " + std::to_string(plan_id_) + " held at " + fmt("%.3f", follower_->time()) + " s"
+                       : std::string()));
+  }
+  tick_.reference = &stance_;
+  if (follower_) {
+    // plan time runs with state time (1 ms per tick at 1 kHz)
+    const PlanReference::Sample& s = follower_->tick(gap > 0 ? gap : 0.001, tick_.events);
+    tick_.reference = &s.reference;
+    tick_.phase = s.phase, tick_.contact_set = s.contact_set;
+  }
+  const BalanceOutput& out = controller_.compute(config, nu, *tick_.reference);
+  tick_.output = &out;
+  tick_.tau = out.tau;
+  if (follower_ && !follower_->holding()) check_tracking(out);
+  if (follower_ && follower_->finished() && mode_ == ControlMode::kFollowing)
+    set_mode(ControlMode::kFollowing, "plan " + std::to_string(plan_id_) + " done; holding its final stance");
+  return tick_;
+}
+
+}  // namespace mc

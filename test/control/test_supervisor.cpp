@@ -1,0 +1,221 @@
+// The supervisor's safety rules in closed loop with the Bullet simulation (issue #6, "Safety"):
+// a late state damps, a long outage holds the plan, a tracking error or an infeasible force
+// distribution (26) holds it, and plans that do not fit the robot or start elsewhere are
+// refused with the reason.
+#include <gtest/gtest.h>
+
+#include "closed_loop_fixture.hpp"
+#include "mc/control/supervisor.hpp"
+
+namespace mc {
+namespace {
+
+struct SupervisedLoop {
+  testing::ClosedLoop loop;
+  Supervisor supervisor;
+  std::vector<std::string> changes;  // messages of mode changes, in order
+  SimState seen;                     // the state of the last tick
+
+  explicit SupervisedLoop(const std::string& scene, SupervisorConfig config = {})
+      : loop(scene), supervisor(loop.model, std::move(config)) {}
+
+  // Delivers the current state `late` seconds after the previous one (the simulation runs on
+  // with the last torques meanwhile), applies the command and steps once.
+  const ControlTick& tick(double late = 0.0) {
+    for (int i = 1; i < static_cast<int>(std::lround(late / 0.001)); ++i) loop.sim.step();
+    seen = loop.sim.state();
+    const ControlTick& t = supervisor.tick(seen.time, seen.config, seen.nu);
+    if (supervisor.take_change()) changes.push_back(supervisor.message());
+    for (const auto& e : t.events) loop.sim.grasp(e.end_effector, "handrail");
+    loop.sim.set_joint_torques(t.tau);
+    loop.sim.step();
+    return t;
+  }
+  bool run(int ticks) {
+    for (int i = 0; i < ticks; ++i) {
+      tick();
+      if (loop.sim.state().config.base_position.z() < loop.fell_height) return false;
+    }
+    return true;
+  }
+  double plan_time() const { return supervisor.follower() ? supervisor.follower()->time() : -1.0; }
+};
+
+// The left foot onto the first step of the paper's stairs: double support, then single support.
+SequencePlan first_step_plan(testing::ClosedLoop& loop) {
+  const ContactSet feet = loop.current_feet();
+  Contact l2 = testing::sole_contact("l_sole", "L2");
+  l2.pose.p = Vec3(0.36, feet[0].pose.p.y(), 0.05);
+  return loop.plan(build_contact_sequence(feet, {l2}, {}), testing::stairs_obstacles());
+}
+
+bool contains(const std::string& s, const std::string& part) {
+  return s.find(part) != std::string::npos;
+}
+
+TEST(Supervisor, TakesTheStanceOfTheFirstStateAndBalances) {
+  SupervisedLoop s("flat");
+  EXPECT_EQ(s.supervisor.mode(), ControlMode::kIdle);
+  const Vec3 c0 = s.loop.com();
+  ASSERT_TRUE(s.run(3000));
+  EXPECT_EQ(s.supervisor.mode(), ControlMode::kBalancing);
+  ASSERT_EQ(s.changes.size(), 1u);
+  EXPECT_EQ(s.changes[0], "balancing on 2 feet");
+  EXPECT_LT((s.loop.com() - c0).norm(), 0.005);
+}
+
+// A state 9 ms late: that tick commands joint damping only, -d qdot, exactly; the next state on
+// time resumes balancing on the stance it had, and the robot stays where it was.
+TEST(Supervisor, DampsALateStateAndBalancesAgainWhenTheStateFlows) {
+  SupervisedLoop s("flat");
+  ASSERT_TRUE(s.run(500));
+  const Vec3 c0 = s.supervisor.controller().data().com;
+  const ControlTick& t = s.tick(0.009);
+  EXPECT_EQ(s.supervisor.mode(), ControlMode::kDamping);
+  EXPECT_EQ(t.output, nullptr);
+  const Eigen::VectorXd damping = -5.0 * s.seen.nu.tail(s.loop.model.nq());
+  EXPECT_EQ(t.tau, damping);
+  ASSERT_FALSE(s.changes.empty());
+  EXPECT_TRUE(contains(s.changes.back(), "state 9.0 ms after the previous one (at most 5.0): damping"))
+      << s.changes.back();
+  s.tick();
+  EXPECT_EQ(s.supervisor.mode(), ControlMode::kBalancing);
+  EXPECT_EQ(s.changes.back(), "state flows again");
+  ASSERT_TRUE(s.run(2000));
+  EXPECT_LT((s.loop.com() - c0).norm(), 0.005);
+}
+
+// Beyond max_outage while following, the plan is held at the instant the state stopped: its
+// contacts stay the ones balancing, plan time stands still, the robot stays up.
+TEST(Supervisor, HoldsThePlanAfterAnOutage) {
+  SupervisedLoop s("stairs_paper");
+  ASSERT_TRUE(s.run(100));
+  const SequencePlan plan = first_step_plan(s.loop);
+  ASSERT_TRUE(plan.ok) << plan.message;
+  ASSERT_EQ(s.supervisor.follow(plan, 7), "");
+  EXPECT_EQ(s.supervisor.mode(), ControlMode::kFollowing);
+  ASSERT_TRUE(s.run(2500));
+  s.tick(0.15);
+  EXPECT_EQ(s.supervisor.mode(), ControlMode::kDamping);
+  EXPECT_TRUE(contains(s.changes.back(), "state 150.0 ms after the previous one (at most 5.0): damping; plan 7 held"))
+      << s.changes.back();
+  const double frozen = s.plan_time();
+  ASSERT_TRUE(s.run(2000));
+  EXPECT_EQ(s.supervisor.mode(), ControlMode::kHold);
+  EXPECT_TRUE(contains(s.changes.back(), "state flows again; plan 7 held at")) << s.changes.back();
+  EXPECT_EQ(s.plan_time(), frozen);
+}
+
+// Without a plan, a long outage re-takes the stance where the robot is.
+TEST(Supervisor, RetakesTheStanceAfterAnOutageWithoutAPlan) {
+  SupervisedLoop s("flat");
+  ASSERT_TRUE(s.run(500));
+  s.tick(0.2);
+  EXPECT_TRUE(contains(s.changes.back(), "damping; the stance will be taken again")) << s.changes.back();
+  ASSERT_TRUE(s.run(1000));
+  EXPECT_EQ(s.supervisor.mode(), ControlMode::kBalancing);
+  EXPECT_EQ(s.changes.back(), "balancing on 2 feet");
+}
+
+// State time going backwards (the simulator was reset) drops the plan.
+TEST(Supervisor, DropsThePlanWhenStateTimeGoesBack) {
+  SupervisedLoop s("stairs_paper");
+  ASSERT_TRUE(s.run(100));
+  const SequencePlan plan = first_step_plan(s.loop);
+  ASSERT_TRUE(plan.ok) << plan.message;
+  ASSERT_EQ(s.supervisor.follow(plan, 3), "");
+  ASSERT_TRUE(s.run(500));
+  s.loop.sim.reset();
+  ASSERT_TRUE(s.run(1000));
+  EXPECT_EQ(s.supervisor.mode(), ControlMode::kBalancing);
+  EXPECT_EQ(s.supervisor.follower(), nullptr);
+  EXPECT_EQ(s.changes.back(), "state time went back (a reset): balancing on 2 feet");
+}
+
+TEST(Supervisor, RefusesPlansThatDoNotFitWithTheReason) {
+  SupervisedLoop s("stairs_paper");
+  const SequencePlan plan = first_step_plan(s.loop);
+  ASSERT_TRUE(plan.ok) << plan.message;
+  EXPECT_EQ(s.supervisor.follow(plan, 1), "plan 1 refused: not balancing yet");
+  ASSERT_TRUE(s.run(100));
+
+  SequencePlan far = plan;  // 5 cm away along x: beyond max_plan_start_error (3 cm)
+  for (auto& w : far.waypoints) w.y.com.x() += 0.05;
+  EXPECT_EQ(s.supervisor.follow(far, 2), "plan 2 refused: it starts 0.050 m from the current CoM (at most 0.030)");
+
+  SequencePlan other_robot = plan;
+  for (auto& w : other_robot.waypoints) w.y.q.conservativeResize(w.y.q.size() - 1);
+  EXPECT_TRUE(contains(s.supervisor.follow(other_robot, 3), "plan 3 refused: waypoints with"));
+
+  SequencePlan unknown = plan;
+  unknown.sequence.back().back().end_effector = "tail";
+  EXPECT_TRUE(contains(s.supervisor.follow(unknown, 4), "plan 4 refused: contact L2 on 'tail', no frame of"));
+
+  SequencePlan empty = plan;
+  empty.waypoints.clear();
+  EXPECT_EQ(s.supervisor.follow(empty, 5), "plan 5 refused: no waypoints");
+
+  EXPECT_EQ(s.supervisor.mode(), ControlMode::kBalancing) << "a refused plan changed the mode";
+  EXPECT_EQ(s.supervisor.follower(), nullptr);
+  EXPECT_EQ(s.supervisor.follow(plan, 6), "");
+  EXPECT_EQ(s.supervisor.mode(), ControlMode::kFollowing);
+}
+
+// A push the CoM compliance cannot absorb within max_com_error: plan time freezes at once, the
+// robot recovers on the contacts of that instant, and a new plan may take over.
+TEST(Supervisor, HoldsWhenTheCoMErrorExceedsItsBound) {
+  SupervisorConfig config;
+  config.max_com_error = 0.01;
+  SupervisedLoop s("stairs_paper", config);
+  ASSERT_TRUE(s.run(100));
+  const SequencePlan plan = first_step_plan(s.loop);
+  ASSERT_TRUE(plan.ok) << plan.message;
+  ASSERT_EQ(s.supervisor.follow(plan, 1), "");
+  ASSERT_TRUE(s.run(500));
+  ASSERT_EQ(s.supervisor.mode(), ControlMode::kFollowing);
+  s.loop.sim.push(0, Vec3(0, 120, 0), Vec3::Zero(), 0.25);
+  ASSERT_TRUE(s.run(3000)) << "fell";
+  EXPECT_EQ(s.supervisor.mode(), ControlMode::kHold);
+  EXPECT_TRUE(contains(s.changes.back(), "plan 1 held at")) << s.changes.back();
+  EXPECT_TRUE(contains(s.changes.back(), "CoM error 0.01")) << s.changes.back();
+  const double frozen = s.plan_time();
+  ASSERT_TRUE(s.run(500));
+  EXPECT_EQ(s.plan_time(), frozen);
+  const BalanceOutput* out = s.tick().output;
+  ASSERT_NE(out, nullptr);
+  EXPECT_LT(out->com_error.norm(), 0.01) << "did not recover in 3.5 s";
+  EXPECT_EQ(s.supervisor.follow(first_step_plan(s.loop), 2), "");
+  EXPECT_EQ(s.supervisor.mode(), ControlMode::kFollowing);
+}
+
+// A push in single support that the one sole cannot resist within its CoP rectangle and
+// friction cone: eq. (26) leaves a residual (the plan alone leaves none, 1e-12 N), and beyond
+// max_qp_residual the plan is held. The CoM bound is opened so that only the QP rule acts.
+TEST(Supervisor, HoldsWhenTheForceDistributionCannotMeetTheCompliance) {
+  SupervisorConfig config;
+  config.max_com_error = 1.0, config.max_interaction_error = 1.0;
+  SupervisedLoop s("stairs_paper", config);
+  ASSERT_TRUE(s.run(100));
+  const SequencePlan plan = first_step_plan(s.loop);
+  ASSERT_TRUE(plan.ok) << plan.message;
+  ASSERT_EQ(s.supervisor.follow(plan, 1), "");
+  bool pushed = false;
+  double worst_before = 0;
+  for (int i = 0; i < 20000 && s.supervisor.mode() == ControlMode::kFollowing; ++i) {
+    const ControlTick& t = s.tick();
+    if (!pushed) worst_before = std::max(worst_before, t.output->qp_residual);
+    if (!pushed && t.reference->balancing.size() == 1) {
+      s.loop.sim.push(0, Vec3(0, 60, 0), Vec3::Zero(), 0.2);
+      pushed = true;
+    }
+  }
+  ASSERT_TRUE(pushed) << "the plan has no single support";
+  EXPECT_LT(worst_before, 1e-6);
+  ASSERT_EQ(s.supervisor.mode(), ControlMode::kHold) << s.supervisor.message();
+  EXPECT_TRUE(contains(s.changes.back(), "force distribution (26) cannot produce the compliance wrench: residual 5."))
+      << s.changes.back();
+  EXPECT_TRUE(s.run(3000)) << "fell while holding";
+}
+
+}  // namespace
+}  // namespace mc
