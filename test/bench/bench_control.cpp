@@ -1,9 +1,13 @@
 // The balancing controller (Sec. VI) in the closed loop with the simulation. BENCH: compute
 // time per 1 kHz tick (p50, p99) in double support, and the largest push impulse at the hip
-// survived in double support (bisection on the force of a 0.1 s push, from the front).
+// survived (bisection on the force of a 0.1 s push along +x, forward) in double support on flat
+// ground and in the three-contact stance at the foot of the paper's stairs (both feet, the left
+// hand on the rail). Survived: no fall, and 3 s later the CoM back within 1 cm of its reference
+// and every sole within 1 cm of where it stood.
 #include <algorithm>
 #include <chrono>
 #include <cstdio>
+#include <functional>
 
 #include "closed_loop_fixture.hpp"
 
@@ -14,12 +18,36 @@ double percentile(std::vector<double> v, double p) {
   return v[static_cast<size_t>(p * static_cast<double>(v.size() - 1))];
 }
 
-bool survives(double force, double duration) {
+bool recovered(mc::testing::ClosedLoop& loop, double force, double duration) {
+  const mc::ContactSet before = loop.current_feet();
+  loop.sim.push(0, mc::Vec3(force, 0, 0), mc::Vec3::Zero(), duration);
+  if (!loop.run(3000)) return false;
+  const mc::ContactSet after = loop.current_feet();
+  for (size_t i = 0; i < before.size(); ++i)
+    if ((after[i].pose.p - before[i].pose.p).norm() > 0.01) return false;
+  return (loop.com() - loop.reference.com).norm() < 0.01;
+}
+
+bool survives_double_support(double force, double duration) {
   mc::testing::ClosedLoop loop("flat");
   loop.hold_current_stance();
-  if (!loop.run(200)) return false;
-  loop.sim.push(0, mc::Vec3(force, 0, 0), mc::Vec3::Zero(), duration);
-  return loop.run(3000);
+  return loop.run(200) && recovered(loop, force, duration);
+}
+
+// `plan` brings the left hand onto the rail; its final stance is held when the push comes.
+bool survives_three_contact(const mc::SequencePlan& plan, double force, double duration) {
+  mc::testing::ClosedLoop loop("stairs_paper");
+  const auto r = loop.follow(plan, 1.0);
+  return !r.fell && r.failure.empty() && recovered(loop, force, duration);
+}
+
+double largest_push(const std::function<bool(double)>& survives) {
+  double lo = 0, hi = 2000;  // [N]
+  for (int k = 0; k < 10; ++k) {
+    const double mid = 0.5 * (lo + hi);
+    (survives(mid) ? lo : hi) = mid;
+  }
+  return lo;
 }
 
 }  // namespace
@@ -41,11 +69,19 @@ int main() {
   std::printf("BENCH control_tick_double_support_p99 %.2f us\n", percentile(us, 0.99));
   std::fflush(stdout);
   const double duration = 0.1;
-  double lo = 0, hi = 2000;  // [N]
-  for (int k = 0; k < 10; ++k) {
-    const double mid = 0.5 * (lo + hi);
-    (survives(mid, duration) ? lo : hi) = mid;
+  const double f2 = largest_push([&](double f) { return survives_double_support(f, duration); });
+  std::printf("BENCH control_push_impulse_double_support_forward %.1f N s\n", f2 * duration);
+  std::fflush(stdout);
+  mc::testing::ClosedLoop stairs("stairs_paper");
+  const mc::ContactSet feet = stairs.current_feet();
+  mc::ContactSet with_hand = feet;
+  with_hand.push_back(mc::testing::rail_contact("H1", 0.2));
+  const mc::SequencePlan plan = stairs.plan({feet, with_hand}, mc::testing::stairs_obstacles());
+  if (!plan.ok) {
+    std::fprintf(stderr, "bench_control: no plan for the hand onto the rail: %s\n", plan.message.c_str());
+    return 1;
   }
-  std::printf("BENCH control_push_impulse_double_support_front %.1f N s\n", lo * duration);
+  const double f3 = largest_push([&](double f) { return survives_three_contact(plan, f, duration); });
+  std::printf("BENCH control_push_impulse_three_contact_stairs_forward %.1f N s\n", f3 * duration);
   return 0;
 }
