@@ -1,6 +1,6 @@
 // Closed-loop balancing in the Bullet simulation (Sec. VI), one process, 1 kHz: standing,
 // pushes at the hip, CoM shifts, a foot onto the first step, and the paper's stairs climb with
-// the handrail following the planner's plan (Sec. VII).
+// the handrail following the planner's plan (Sec. VII), then the same on 0.15 m building stairs.
 #include <gtest/gtest.h>
 
 #include "closed_loop_fixture.hpp"
@@ -90,18 +90,13 @@ TEST(BalanceClosedLoop, ClimbsThePaperStairsWithTheHandrail) {
   EXPECT_EQ(r.failure, "");
   EXPECT_LT((r.final_left.p - steps[4].pose.p).norm(), 0.03);
   EXPECT_LT((r.final_right.p - steps[5].pose.p).norm(), 0.03);
-  // issue #6 asks for no contact sliding more than 1 cm; the climb measures 1.2-1.3 cm (a sole
-  // creeping while it carries the robot alone), so this guards the 1.5 cm reached so far
-  EXPECT_LT(r.max_slide, 0.015);
+  EXPECT_LT(r.max_slide, 0.01);  // issue #6: no contact sliding more than 1 cm (measured 8.5 mm)
   std::printf("climb: %.1f s of motion, max slide %.4f m, max CoM error %.4f m\n", plan.duration, r.max_slide,
               r.max_com_error);
 }
 
-// Building stairs: 0.15 m risers, 0.28 m treads, the rail rising along them. Open (issue #6):
-// the robot climbs without falling (CoM error < 2 cm) but at t = 181 s of the 242 s plan the
-// right sole on the third step slips 17 cm. Run it with `test_control --gtest_also_run_disabled_tests`
-// (MC_TRACE_SLIDE=1 prints every slide beyond 1 cm as it happens).
-TEST(BalanceClosedLoop, DISABLED_ClimbsTheBuildingStairsWithTheHandrail) {
+// Building stairs: 0.15 m risers, 0.28 m treads, the rail rising along them.
+TEST(BalanceClosedLoop, ClimbsTheBuildingStairsWithTheHandrail) {
   testing::ClosedLoop loop("stairs_building");
   const ContactSet feet = loop.current_feet();
   std::vector<Contact> steps, hands;
@@ -123,7 +118,7 @@ TEST(BalanceClosedLoop, DISABLED_ClimbsTheBuildingStairsWithTheHandrail) {
   EXPECT_EQ(r.failure, "");
   EXPECT_LT((r.final_left.p - steps[4].pose.p).norm(), 0.03);
   EXPECT_LT((r.final_right.p - steps[5].pose.p).norm(), 0.03);
-  EXPECT_LT(r.max_slide, 0.015);
+  EXPECT_LT(r.max_slide, 0.01);  // issue #6 (measured 2.4 mm)
   std::printf("building climb: %.1f s of motion, max slide %.4f m, max CoM error %.4f m\n", plan.duration, r.max_slide,
               r.max_com_error);
 }

@@ -188,9 +188,9 @@ TEST(Supervisor, HoldsWhenTheCoMErrorExceedsItsBound) {
   EXPECT_EQ(s.supervisor.mode(), ControlMode::kFollowing);
 }
 
-// A push in single support that the one sole cannot resist within its CoP rectangle and
-// friction cone: eq. (26) leaves a residual (the plan alone leaves none, 1e-12 N), and beyond
-// max_qp_residual the plan is held. The CoM bound is opened so that only the QP rule acts.
+// A 30 N push for 0.2 s in single support that the one sole cannot resist within its CoP
+// rectangle and friction cone: eq. (26) leaves a residual (the plan alone leaves none, 1e-12 N),
+// and beyond max_qp_residual the plan is held. The CoM bound is opened so that only the QP rule acts.
 TEST(Supervisor, HoldsWhenTheForceDistributionCannotMeetTheCompliance) {
   SupervisorConfig config;
   config.max_com_error = 1.0, config.max_interaction_error = 1.0;
@@ -205,7 +205,7 @@ TEST(Supervisor, HoldsWhenTheForceDistributionCannotMeetTheCompliance) {
     const ControlTick& t = s.tick();
     if (!pushed) worst_before = std::max(worst_before, t.output->qp_residual);
     if (!pushed && t.reference->balancing.size() == 1) {
-      s.loop.sim.push(0, Vec3(0, 60, 0), Vec3::Zero(), 0.2);
+      s.loop.sim.push(0, Vec3(0, 30, 0), Vec3::Zero(), 0.2);
       pushed = true;
     }
   }

@@ -143,7 +143,8 @@ std::string ChainValidity::check(const Configuration& config) {
   com_jacobian(model_, data_);
   force_.set_contacts(model_, data_, contacts_);
   const auto& r = force_.quasi_static();
-  if (r.status != ForceDistributionResult::Status::kExact || r.e_qp > tolerance_)
+  using Status = ForceDistributionResult::Status;
+  if (!(r.status == Status::kExact || (r.status == Status::kResidual && r.e_qp <= tolerance_)))
     return "not quasi-statically stable (e_qp " + std::to_string(r.e_qp) + " N)";
   return "";
 }

@@ -56,12 +56,14 @@ std::vector<Contact> free_contacts(const ContactSequence& seq, size_t k) {
 SequencePlan plan_sequence(const Model& model, CollisionChecker* checker, const ContactSequence& sequence,
                            const ComConfiguration& start, const SequencePlanOptions& options) {
   const auto t0 = Clock::now();
-  // plan with centres of pressure kept the margin inside every sole; report the contacts as given
+  // plan with centres of pressure kept the margin inside every sole and torsion within its share;
+  // report the contacts as given
   ContactSequence planning = sequence;
   for (auto& set : planning)
     for (auto& c : set)
       if (c.type == Contact::Type::kUnilateral) {
         c.rect_min += options.cop_margin, c.rect_max -= options.cop_margin;
+        c.torsional_friction *= options.torsion_scale;
         if ((c.rect_min.array() > c.rect_max.array()).any()) {
           SequencePlan plan;
           plan.sequence = sequence;

@@ -44,7 +44,7 @@ struct BalanceGains {
   double ramp_weight = 200;       // w_ramp
   // the centre of pressure is kept this far inside each sole (x, y) [m]: a foot loaded at its
   // edge rolls onto the edge and slides
-  Eigen::Vector2d cop_margin = Eigen::Vector2d(0.0, 0.0);
+  Eigen::Vector2d cop_margin = Eigen::Vector2d(0.02, 0.01);
   // scales mu~ of eq. (8): a sole on a few contact points resists far less torsion than its
   // area suggests, and a lightly loaded foot then spins about its normal
   double torsional_friction_scale = 0.25;

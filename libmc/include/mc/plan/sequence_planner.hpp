@@ -34,6 +34,10 @@ struct SequencePlanOptions {
   // rectangle (x, y) [m], so that a controller can hold it; the plan reports the contacts as
   // given, whose wrenches then satisfy the full rectangles with that margin to spare.
   Eigen::Vector2d cop_margin = Eigen::Vector2d(0.05, 0.025);
+  // ... and their torsion within this share of mu~ of eq. (8): the balancing controller allows a
+  // sole only a quarter of it (BalanceGains::torsional_friction_scale), and a plan counting on
+  // more made it shift the centre of pressure to the sole's edge to find the missing yaw moment.
+  double torsion_scale = 0.25;
   // Called after each planned transition (done of total), e.g. to report progress.
   std::function<void(size_t done, size_t total, const std::string& transition)> progress;
 };
