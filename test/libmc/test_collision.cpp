@@ -1,6 +1,9 @@
 // Collision distances (FCL) against closed-form geometry, and the self-collision pair set.
 #include <gtest/gtest.h>
 
+#include <algorithm>
+#include <random>
+
 #include "mc/collision/collision_checker.hpp"
 #include "mc/model/kinematics.hpp"
 #include "model_fixtures.hpp"
@@ -83,6 +86,47 @@ TEST(Collision, ArmsThroughTheTorsoAreFound) {
   checker.update(d);
   const CollisionDistance worst = checker.closest();
   EXPECT_LT(worst.distance, 0.02) << checker.describe(worst);
+}
+
+// close_pairs() skips a pair when a lower bound on its distance (the shape's bounding sphere
+// against the obstacle) exceeds the threshold: it must never skip one FCL finds closer.
+TEST(Collision, TheObstacleBoundNeverDropsAClosePair) {
+  const Model& m = toro();
+  Obstacle tilted = box("tilted", Vec3(0.3, -0.2, 0.4), Vec3(0.6, 0.3, 0.05));
+  tilted.pose.R = Eigen::AngleAxisd(0.4, Vec3(1, 2, 0).normalized()).toRotationMatrix();
+  Obstacle rail;
+  rail.name = "rail", rail.type = Obstacle::Type::kCylinder, rail.size = Vec3(0.02, 0.02, 2.0);
+  rail.pose.p = Vec3(0.5, 0.3, 0.9), rail.pose.R = Eigen::AngleAxisd(M_PI / 2, Vec3::UnitY()).toRotationMatrix();
+  Obstacle ball;
+  ball.name = "ball", ball.type = Obstacle::Type::kSphere, ball.size = Vec3::Constant(0.1),
+  ball.pose.p = Vec3(0, 0.3, 1.2);
+  const std::vector<Obstacle> obstacles = {box("step", Vec3(0.4, 0, 0.05), Vec3(0.3, 1.0, 0.1)), tilted, rail, ball};
+  CollisionChecker checker(m, obstacles, Configuration::neutral(m));
+  std::mt19937 rng(3);
+  std::uniform_real_distribution<double> u(0.0, 1.0);
+  Data d(m);
+  int close = 0;
+  for (int trial = 0; trial < 200; ++trial) {
+    Configuration c = Configuration::neutral(m);
+    for (int j = 0; j < m.nq(); ++j) c.q[j] = m.joints[j].lower + u(rng) * (m.joints[j].upper - m.joints[j].lower);
+    c.base_position = Vec3(u(rng) - 0.3, u(rng) - 0.5, 0.6 + 0.6 * u(rng));
+    forward_kinematics(m, d, c);
+    checker.update(d);
+    for (double threshold : {0.0, 0.01, 0.05}) {
+      const auto pairs = checker.close_pairs(threshold);
+      for (size_t s = 0; s < m.collisions.size(); ++s)
+        for (size_t o = 0; o < obstacles.size(); ++o) {
+          const double dist = checker.distance({0, static_cast<int>(s), static_cast<int>(o), true});
+          if (dist >= threshold) continue;
+          ++close;
+          const bool found = std::any_of(pairs.begin(), pairs.end(), [&](const CollisionDistance& p) {
+            return p.environment && p.shape == static_cast<int>(s) && p.other == static_cast<int>(o);
+          });
+          EXPECT_TRUE(found) << m.collisions[s].link << " - " << obstacles[o].name << " at " << dist;
+        }
+    }
+  }
+  EXPECT_GT(close, 100) << "too few close pairs to tell";
 }
 
 }  // namespace

@@ -3,6 +3,7 @@
 #include <fcl/narrowphase/collision.h>
 #include <fcl/narrowphase/distance.h>
 
+#include <cmath>
 #include <limits>
 
 #include "mc/model/kinematics.hpp"
@@ -25,6 +26,23 @@ double bounding_radius(int type, const Vec3& size) {
     case 1: return 0.5 * size.z() + size.x();  // capsule or cylinder
     default: return size.x();                  // sphere
   }
+}
+
+// A lower bound on the distance between obstacle `o` and any shape within `radius` of `centre`:
+// the distance from the centre to the obstacle itself, less the radius. Much tighter than
+// the two bounding spheres for long treads and rails.
+double obstacle_lower_bound(const Obstacle& o, const Vec3& centre, double radius) {
+  const Vec3 local = o.pose.R.transpose() * (centre - o.pose.p);
+  switch (o.type) {
+    case Obstacle::Type::kBox: return (local.cwiseAbs() - 0.5 * o.size).cwiseMax(0.0).norm() - radius;
+    case Obstacle::Type::kCylinder: {
+      const double radial = std::max(std::hypot(local.x(), local.y()) - o.size.x(), 0.0);
+      const double axial = std::max(std::abs(local.z()) - 0.5 * o.size.z(), 0.0);
+      return std::hypot(radial, axial) - radius;
+    }
+    case Obstacle::Type::kSphere: return local.norm() - o.size.x() - radius;
+  }
+  return -std::numeric_limits<double>::infinity();
 }
 
 }  // namespace
@@ -56,7 +74,6 @@ CollisionChecker::CollisionChecker(const Model& model, std::vector<Obstacle> obs
     auto obj = std::make_unique<fcl::CollisionObjectd>(g, to_fcl(o.pose));
     obj->computeAABB();
     fcl_->obstacles.push_back(std::move(obj));
-    obstacle_radius_.push_back(bounding_radius(static_cast<int>(o.type), o.size));
   }
   // Self pairs: different, non-adjacent bodies that do not already overlap at the reference.
   Data d(model);
@@ -138,7 +155,7 @@ std::vector<CollisionDistance> CollisionChecker::close_pairs(double threshold) c
   for (size_t s = 0; s < model_.collisions.size(); ++s) {
     for (size_t o = 0; o < obstacles_.size(); ++o) {
       if (allowed(static_cast<int>(s), static_cast<int>(o))) continue;
-      if ((centre_[s] - obstacles_[o].pose.p).norm() - radius_[s] - obstacle_radius_[o] > threshold) continue;
+      if (obstacle_lower_bound(obstacles_[o], centre_[s], radius_[s]) > threshold) continue;
       const double d = pair_distance(static_cast<int>(s), static_cast<int>(o), true);
       if (d < threshold) out.push_back({d, static_cast<int>(s), static_cast<int>(o), true});
     }

@@ -69,7 +69,6 @@ class CollisionChecker {
   std::vector<std::pair<int, int>> allowed_;
   std::vector<Vec3> centre_;    // bounding sphere centres of the placed robot shapes
   std::vector<double> radius_;  // and radii
-  std::vector<double> obstacle_radius_;
 };
 
 }  // namespace mc
