@@ -134,7 +134,7 @@ target_compile_definitions(test_task_file PRIVATE MC_CONFIG_DIR="${MC_CONFIG_DIR
 gtest_discover_tests(test_task_file DISCOVERY_MODE PRE_TEST)
 
 # Control: the balancing controller around the simulation, in one process.
-add_executable(test_control control/test_balance_closed_loop.cpp control/test_supervisor.cpp control/diag_tmp.cpp)
+add_executable(test_control control/test_balance_closed_loop.cpp control/test_supervisor.cpp)
 target_link_libraries(test_control PRIVATE mc_control mc_sim GTest::gtest_main)
 target_include_directories(test_control PRIVATE support)
 target_include_directories(test_control PRIVATE control)
