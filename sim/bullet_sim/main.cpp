@@ -30,7 +30,7 @@ mc::rt::ConfigSchema schema() {
   s.add("solver_residual", 1e-6, "the solver stops early below this squared velocity residual", 0.0);
   s.add("contact.stiffness", 0.0, "[N/m]; 0: rigid contacts", 0.0);
   s.add("contact.damping", 0.0, "[N s/m]", 0.0);
-  s.add("contact.erp", 0.2, "penetration recovery per step", 0.0, 1.0);
+  s.add("contact.erp", 0.6, "penetration recovery per step (0.2, Bullet's default, lets loaded soles creep)", 0.0, 1.0);
   s.add("contact.friction_anchors", true, "contacts stick where made until friction breaks");
   s.add("robot_friction", 1.0, "multiplies each scene shape's friction", 0.0);
   s.add("self_collision", false, "robot links collide with each other");

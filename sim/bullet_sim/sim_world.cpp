@@ -89,7 +89,8 @@ SimWorld::SimWorld(const Model& model, const Scene& scene, const SimConfig& conf
   btContactSolverInfo& info = w.getSolverInfo();
   info.m_numIterations = config.solver_iterations;
   info.m_leastSquaresResidualThreshold = config.solver_residual;  // stop iterating once converged
-  info.m_erp = info.m_erp2 = config.contact_erp;
+  info.m_erp2 = config.contact_erp;                               // contacts
+  info.m_erp = 0.2;  // joint limits and grasps: Bullet's default (higher costs solver time)
   info.m_globalCfm = 0;
   w.addMultiBody(&mb, kRobotGroup, kSceneGroup | (config.self_collision ? kRobotGroup : 0));
   add_colliders();

@@ -28,7 +28,11 @@ struct SimConfig {
   double robot_friction = 1.0;     // multiplies the scene's friction
   double contact_stiffness = 0.0;  // [N/m]; 0: rigid contacts (Bullet's constraint solver)
   double contact_damping = 0.0;    // [N s/m]; with contact_stiffness
-  double contact_erp = 0.2;        // error reduction of contacts (penetration recovery per step)
+  // Error reduction of contacts (penetration recovery per step; Bullet's m_erp2). Its default 0.2
+  // let a loaded sole on three manifold points creep and turn (1 cm over 10 s at |f_t| / f_n =
+  // 0.05, far inside the friction cone); 0.6 holds it, and the drop, standing and force tests
+  // still pass. Joint limits and grasps keep 0.2.
+  double contact_erp = 0.6;
   bool self_collision = false;
   bool joint_limits = true;
   bool fixed_base = false;  // the base held in place (tests, calibration)

@@ -90,7 +90,7 @@ TEST(BalanceClosedLoop, ClimbsThePaperStairsWithTheHandrail) {
   EXPECT_EQ(r.failure, "");
   EXPECT_LT((r.final_left.p - steps[4].pose.p).norm(), 0.03);
   EXPECT_LT((r.final_right.p - steps[5].pose.p).norm(), 0.03);
-  EXPECT_LT(r.max_slide, 0.01);  // issue #6: no contact sliding more than 1 cm (measured 8.5 mm)
+  EXPECT_LT(r.max_slide, 0.01);  // issue #6: no contact sliding more than 1 cm (measured 6.8 mm)
   std::printf("climb: %.1f s of motion, max slide %.4f m, max CoM error %.4f m\n", plan.duration, r.max_slide,
               r.max_com_error);
 }
@@ -118,7 +118,7 @@ TEST(BalanceClosedLoop, ClimbsTheBuildingStairsWithTheHandrail) {
   EXPECT_EQ(r.failure, "");
   EXPECT_LT((r.final_left.p - steps[4].pose.p).norm(), 0.03);
   EXPECT_LT((r.final_right.p - steps[5].pose.p).norm(), 0.03);
-  EXPECT_LT(r.max_slide, 0.01);  // issue #6 (measured 2.4 mm)
+  EXPECT_LT(r.max_slide, 0.01);  // issue #6 (measured 1.3 mm)
   std::printf("building climb: %.1f s of motion, max slide %.4f m, max CoM error %.4f m\n", plan.duration, r.max_slide,
               r.max_com_error);
 }
