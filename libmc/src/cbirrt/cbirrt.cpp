@@ -180,16 +180,19 @@ void shortcut(CBiRRTJmulti& planner, std::vector<Eigen::VectorXd>& path, const C
   }
 }
 
-std::string check_endpoints(ClosedChain& chain, ChainValidity& validity, const Eigen::VectorXd& q_start,
-                            const Eigen::VectorXd& q_goal, double tolerance) {
-  for (const auto& [name, q] : {std::pair<const char*, const Eigen::VectorXd&>{"start", q_start}, {"goal", q_goal}}) {
-    Eigen::VectorXd e(chain.codimension());
-    chain.error(q, e);
-    if (e.size() && e.cwiseAbs().maxCoeff() > 10 * tolerance) return std::string(name) + " is not on the closed chain";
-    const std::string why = validity.check(chain.anchored(q));
-    if (!why.empty()) return std::string(name) + " is invalid: " + why;
-  }
-  return "";
+// The start is the previous transition's stance, re-anchored here at this chain's first contact
+// (the other contacts move within the IK's 1 mm): at a constraint's boundary its e_qp can come out
+// at a few 1e-4 N. It is accepted up to 1 mN; it is not published again (it ended the previous
+// path). Every new node and the goal must meet the 1e-6 N of the validity check.
+constexpr double kStartStabilityTolerance = 1e-3;  // [N]
+
+std::string check_endpoint(ClosedChain& chain, ChainValidity& validity, const char* name, const Eigen::VectorXd& q,
+                           double tolerance) {
+  Eigen::VectorXd e(chain.codimension());
+  chain.error(q, e);
+  if (e.size() && e.cwiseAbs().maxCoeff() > 10 * tolerance) return std::string(name) + " is not on the closed chain";
+  const std::string why = validity.check(chain.anchored(q));
+  return why.empty() ? "" : std::string(name) + " is invalid: " + why;
 }
 
 // The chain, its validity checker and what is wrong with the endpoints ("" when nothing).
@@ -201,7 +204,10 @@ struct ChainProblem {
                const Eigen::VectorXd& q_start, const Eigen::VectorXd& q_goal, const CbirrtOptions& options)
       : chain(model, contacts), validity(model, contacts, checker) {
     validity.allow_free(options.free_contacts);
-    problem = check_endpoints(chain, validity, q_start, q_goal, options.manifold_tolerance);
+    ChainValidity start_validity(model, contacts, checker, kStartStabilityTolerance);
+    start_validity.allow_free(options.free_contacts);
+    problem = check_endpoint(chain, start_validity, "start", q_start, options.manifold_tolerance);
+    if (problem.empty()) problem = check_endpoint(chain, validity, "goal", q_goal, options.manifold_tolerance);
   }
 };
 

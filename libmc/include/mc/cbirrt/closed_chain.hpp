@@ -55,12 +55,11 @@ class ClosedChain {
 // Validity of a configuration on the chain (Sec. V-A): joint limits, no collision (feet may
 // touch their supports, hands their rails), quasi-static stability (e_qp, with the torque
 // limits of eq. 17). Reasons name the violated constraint. e_qp up to `stability_tolerance`
-// [N] counts as zero: a stance the IK found exact at a constraint's boundary, re-anchored at
-// the first contact (the others move within the IK's 1 mm), can come out at a few 1e-4 N.
+// [N] counts as zero.
 class ChainValidity {
  public:
   ChainValidity(const Model& model, const std::vector<Contact>& contacts, CollisionChecker* checker,
-                double stability_tolerance = 1e-3);
+                double stability_tolerance = 1e-6);
   // "" when valid; requires `config` anchored (e.g. from ClosedChain::anchored).
   std::string check(const Configuration& config);
   // Contacts of end effectors that are free on this path but start or end it in contact (a
