@@ -191,6 +191,10 @@ void SimWorld::add_scene() {
   }
 }
 
+int SimWorld::solver_iterations_used() const {
+  return in_->solver.m_analyticsData.m_numIterationsUsed;
+}
+
 void SimWorld::sync_colliders() {
   btAlignedObjectArray<btQuaternion> q;
   btAlignedObjectArray<btVector3> p;

@@ -86,6 +86,8 @@ class SimWorld {
   void step();
 
   double time() const { return time_; }
+  // Constraint solver iterations of the last step (at most SimConfig::solver_iterations).
+  int solver_iterations_used() const;
   SimState state() const;
   double kinetic_energy() const;
   Vec3 linear_momentum() const;

@@ -36,12 +36,14 @@ int main() {
   const int steps = 10000;
   std::vector<double> us;
   us.reserve(steps);
+  long iterations = 0;
   const auto start = Clock::now();
   for (int i = 0; i < steps; ++i) {
     const auto a = Clock::now();
     const mc::SimState s = sim.state();
     sim.set_joint_torques(tau_static + kp.cwiseProduct(c.q - s.config.q) - kd.cwiseProduct(s.nu.tail(model.nq())));
     sim.step();
+    iterations += sim.solver_iterations_used();
     us.push_back(std::chrono::duration<double, std::micro>(Clock::now() - a).count());
   }
   const double wall = std::chrono::duration<double>(Clock::now() - start).count();
@@ -49,6 +51,7 @@ int main() {
   std::printf("BENCH sim_stairs_realtime_factor %.2f x\n", sim.time() / wall);
   std::printf("BENCH sim_stairs_step_p50 %.2f us\n", us[us.size() / 2]);
   std::printf("BENCH sim_stairs_step_p99 %.2f us\n", us[us.size() * 99 / 100]);
+  std::printf("BENCH sim_stairs_solver_iterations_mean %.1f 1\n", double(iterations) / steps);
   std::printf("BENCH sim_load_model_and_scene %.2f ms\n", load_ms);
   std::printf("BENCH sim_stairs_contacts %zu 1\n", sim.contacts().size());
   return 0;
