@@ -42,6 +42,8 @@ void run(const char* name, const std::string& scene, const mc::ContactSequence& 
   mc::CollisionChecker checker(m, obstacles(scene), mc::Configuration::neutral(m));
   std::vector<double> times;
   int ok = 0;
+  // per transition, over the seeds: time in the stance IK and in CBiRRT, attempts
+  std::vector<mc::TransitionStats> total;
   for (int seed = 1; seed <= seeds; ++seed) {
     mc::SequencePlanOptions o;
     o.stance = mc::testing::toro_stance_options();
@@ -52,7 +54,24 @@ void run(const char* name, const std::string& scene, const mc::ContactSequence& 
     ok += plan.ok;
     if (!plan.ok && std::getenv("MC_BENCH_VERBOSE"))
       std::fprintf(stderr, "%s seed %d: %s\n", name, seed, plan.message.c_str());
+    total.resize(std::max(total.size(), plan.transitions.size()));
+    for (size_t k = 0; k < plan.transitions.size(); ++k) {
+      total[k].name = plan.transitions[k].name;
+      total[k].attempts += plan.transitions[k].attempts;
+      total[k].stance_time += plan.transitions[k].stance_time;
+      total[k].stance_iterations += plan.transitions[k].stance_iterations;
+      total[k].stance_restarts += plan.transitions[k].stance_restarts;
+      total[k].path_time += plan.transitions[k].path_time;
+    }
   }
+  if (std::getenv("MC_BENCH_VERBOSE"))
+    for (size_t k = 0; k < total.size(); ++k)
+      std::fprintf(stderr,
+                   "%s transition %2zu %-22s attempts %4.2f  stance %6.3f s (%6.1f iterations, %4.1f restarts)  "
+                   "path %6.3f s (means)\n",
+                   name, k, total[k].name.c_str(), total[k].attempts / double(seeds), total[k].stance_time / seeds,
+                   total[k].stance_iterations / double(seeds), total[k].stance_restarts / double(seeds),
+                   total[k].path_time / seeds);
   double mean = 0;
   for (double t : times) mean += t / static_cast<double>(times.size());
   std::printf("BENCH plan_%s_time_mean %.3f s\n", name, mean);

@@ -124,6 +124,9 @@ SequencePlan plan_all_transitions(const Model& model, CollisionChecker* checker,
     const std::string transition = describe(sequence[k]) + " -> " + describe(sequence[k + 1]);
     std::string reason;
     bool done = false;
+    plan.transitions.push_back({transition});
+    TransitionStats& stats = plan.transitions.back();
+    auto seconds_since = [](Clock::time_point t) { return std::chrono::duration<double>(Clock::now() - t).count(); };
     for (int attempt = 0; attempt <= options.retries && !done; ++attempt) {
       if (elapsed() > options.time_limit) {
         plan.message = "transition " + std::to_string(k) + " " + transition + ": out of time (" +
@@ -141,7 +144,11 @@ SequencePlan plan_all_transitions(const Model& model, CollisionChecker* checker,
         for (int j = 0; j < model.nq(); ++j) initial.q[j] += n(rng);
       }
       // the weak attraction to the previous stance only on the first attempt
+      ++stats.attempts;
+      const auto stance_start = Clock::now();
       const StanceResult shared = retry_solver.solve(both, initial, attempt == 0 ? &previous : nullptr, &support);
+      stats.stance_time += seconds_since(stance_start);
+      stats.stance_iterations += shared.iterations, stats.stance_restarts += shared.restarts;
       if (!shared.ok()) {
         reason = "stance: " + shared.message;
         continue;
@@ -150,12 +157,15 @@ SequencePlan plan_all_transitions(const Model& model, CollisionChecker* checker,
       po.seed = options.path.seed + 104729 * static_cast<uint64_t>(attempt) + k;
       po.free_contacts = free_contacts(sequence, k);
       po.time_limit = std::min(po.time_limit, std::max(0.1, options.time_limit - elapsed()));
+      const auto path_start = Clock::now();
       const CbirrtResult path = plan_cbirrt(model, chain_set, checker, previous.q, shared.y.q, po);
+      stats.path_time += seconds_since(path_start);
       if (!path.solved) {
         reason = "path: " + path.message;
         continue;
       }
       paths.push_back(path.path);
+      stats.path_nodes = static_cast<int>(path.path.size());
       previous = shared.y;
       done = true;
       if (options.progress) options.progress(k + 1, sequence.size() - 1, transition);

@@ -1,6 +1,7 @@
 #include "mc/stance/hierarchical_ik.hpp"
 
 #include <Eigen/Cholesky>
+#include <Eigen/QR>
 #include <cstdio>
 #include <limits>
 
@@ -93,13 +94,32 @@ double StanceSolver::stability(const std::vector<Contact>& contacts, const ComCo
   return model_.total_mass * 9.81;  // no admissible wrench at all: as bad as unsupported
 }
 
+// The finite-difference gradient of e_qp (the paper's choice for this constraint) along the
+// motions that keep the contact frames: N_0' grad e_qp, from differences along an orthonormal
+// basis of the null space of J0 (fewer force distributions than nv). Level 0 removes every
+// other component of a lower level's step in (16); a step from the full gradient would keep
+// only its null-space share, (|N_0 grad| / |grad|)^2 of the wanted decrease (about 2% for a
+// robot on one foot and a hand), and the search would crawl. Evaluates moved configurations.
+VectorXd StanceSolver::stability_gradient(const std::vector<Contact>& contacts, const ComConfiguration& y, double eqp,
+                                          const MatrixXd& J0) {
+  const int nv = model_.nv();
+  Eigen::ColPivHouseholderQR<MatrixXd> qr(J0.transpose());
+  const int rank = static_cast<int>(qr.rank());
+  const MatrixXd Q = qr.householderQ();
+  const MatrixXd Z = Q.rightCols(nv - rank);  // null(J0)
+  VectorXd g(Z.cols());
+  const double h = 1e-6;
+  for (int i = 0; i < Z.cols(); ++i) g[i] = (stability(contacts, moved(y, h * Z.col(i))) - eqp) / h;
+  return Z * g;
+}
+
 // A last, strictly lexicographic pass after a failed search: Newton steps on the contact frames
 // (level 0) with stability in their null space, a step kept only when it does not lose the
 // frames. The weighted merit of the search can trade a fraction of a millimetre at a contact
 // for stability; this pass undoes that, so that a failure names the constraint that cannot be
 // met. Returns whether `y` became a valid stance.
 bool StanceSolver::polish(const std::vector<Contact>& contacts, ComConfiguration& y) {
-  const int nv = model_.nv(), nq = model_.nq();
+  const int nq = model_.nq();
   VectorXd e0;
   MatrixXd J0;
   auto frame_error = [&](const ComConfiguration& x, double& eqp) {
@@ -132,13 +152,7 @@ bool StanceSolver::polish(const std::vector<Contact>& contacts, ComConfiguration
     const VectorXd dy_frames = J0p * e0;
     VectorXd dy = dy_frames;
     if (eqp > options_.stability_tolerance) {
-      VectorXd grad(nv);
-      for (int i = 0; i < nv; ++i) {
-        VectorXd step = VectorXd::Zero(nv);
-        step[i] = 1e-6;
-        grad[i] = (stability(contacts, moved(y, step)) - eqp) / 1e-6;
-      }
-      const VectorXd row = grad - J0p * (J0 * grad);  // N_0' grad (N_0 is symmetric)
+      const VectorXd row = stability_gradient(contacts, y, eqp, J0);
       if (row.squaredNorm() > 1e-12) dy += row * (-eqp / row.squaredNorm());
     }
     // with stability first; when that loses the frames, the frames alone
@@ -309,14 +323,7 @@ StanceResult StanceSolver::solve(const std::vector<Contact>& contacts, const Com
         }
         case StanceOptions::Level::kStability:
           if (eqp > options_.stability_tolerance) {
-            // finite-difference gradient of e_qp (the paper's choice for this constraint)
-            VectorXd grad(nv);
-            const double h = 1e-6;
-            for (int i = 0; i < nv; ++i) {
-              VectorXd step = VectorXd::Zero(nv);
-              step[i] = h;
-              grad[i] = (stability(contacts, moved(y, step)) - eqp) / h;
-            }
+            const VectorXd grad = stability_gradient(contacts, y, eqp, J0);
             if (grad.squaredNorm() > 1e-12) rows.emplace_back(-eqp, grad);
             evaluate(y);
           }

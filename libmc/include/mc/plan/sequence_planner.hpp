@@ -51,13 +51,24 @@ struct PlanWaypoint {
   std::vector<Eigen::VectorXd> wrenches;  // per contact of sequence[contact_set], same order, contact frames
 };
 
+// How a transition S_k -> S_k+1 was planned.
+struct TransitionStats {
+  std::string name;                                // "[L1,R1] -> [L1,R1,H1]"
+  int attempts = 0;                                // stance + path tries, at most retries + 1
+  double stance_time = 0;                          // [s] in the stance IK, all attempts
+  int stance_iterations = 0, stance_restarts = 0;  // of the IK, all attempts
+  double path_time = 0;                            // [s] in CBiRRT, all attempts
+  int path_nodes = 0;                              // of the path kept
+};
+
 struct SequencePlan {
   bool ok = false;
   std::string message;  // on failure: the transition and the constraint
   ContactSequence sequence;
-  std::vector<PlanWaypoint> waypoints;  // the path nodes, timed
-  double planning_time = 0;             // [s]
-  double duration = 0;                  // [s] of the motion
+  std::vector<PlanWaypoint> waypoints;       // the path nodes, timed
+  double planning_time = 0;                  // [s]
+  std::vector<TransitionStats> transitions;  // those attempted, in order
+  double duration = 0;                       // [s] of the motion
 };
 
 // `start`: the robot's configuration, which must hold S_0's frames (it is refined by the IK).

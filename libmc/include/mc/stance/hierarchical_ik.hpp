@@ -8,7 +8,8 @@
 //     or within a margin of its limit),
 //   - quasi-static stability: e_qp of eq. (18), from the force distribution with the contact
 //     model (6)-(9) and the torque limits (17), as the inequality e_qp <= 0 with a
-//     finite-difference Jacobian (eq. 18 used in eq. 16),
+//     finite-difference Jacobian along the motions that keep the contact frames (eq. 18 used
+//     in eq. 16),
 //   - self-collision and environment-collision avoidance (FCL signed distances between capsules,
 //     boxes and spheres; a pair closer than `collision_distance` is pushed apart along the
 //     finite-difference gradient of its penetration-signed distance),
@@ -89,6 +90,8 @@ class StanceSolver {
   struct Levels;
   double contact_errors(const std::vector<Contact>& contacts, Eigen::VectorXd& e, Eigen::MatrixXd& J);
   double stability(const std::vector<Contact>& contacts, const ComConfiguration& y);
+  Eigen::VectorXd stability_gradient(const std::vector<Contact>& contacts, const ComConfiguration& y, double eqp,
+                                     const Eigen::MatrixXd& J0);
   void evaluate(const ComConfiguration& y);
   ComConfiguration moved(const ComConfiguration& y, const Eigen::VectorXd& dy) const;
   double merit(const std::vector<Contact>& contacts, const ComConfiguration& y, const ComConfiguration* reference);
