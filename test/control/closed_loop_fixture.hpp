@@ -131,9 +131,14 @@ struct ClosedLoop {
         const auto it = anchor.find(b.contact.label);
         still[b.contact.label] = it == anchor.end() ? p : it->second;
         const double slide = (p - still[b.contact.label]).norm();
-        if (slide > r.max_slide && std::getenv("MC_TRACE_SLIDE") && slide > 0.01)
-          std::fprintf(stderr, "t %.2f %s slides %.3f m (load %.2f)\n", follower.time(), b.contact.label.c_str(), slide,
-                       b.load_scale);
+        if (slide > r.max_slide && std::getenv("MC_TRACE_SLIDE") && slide > 0.01) {
+          int phase = 0;
+          for (const auto& w : plan.waypoints)
+            if (w.time <= follower.time()) phase = w.phase;
+          const Vec3 dp = p - still[b.contact.label];
+          std::fprintf(stderr, "t %.2f phase %d %s slides %.3f m (%.3f %.3f %.3f) (load %.2f)\n", follower.time(),
+                       phase, b.contact.label.c_str(), slide, dp.x(), dp.y(), dp.z(), b.load_scale);
+        }
         r.max_slide = std::max(r.max_slide, slide);
       }
       anchor = still;

@@ -188,9 +188,9 @@ TEST(Supervisor, HoldsWhenTheCoMErrorExceedsItsBound) {
   EXPECT_EQ(s.supervisor.mode(), ControlMode::kFollowing);
 }
 
-// A 30 N push for 0.2 s in single support that the one sole cannot resist within its CoP
-// rectangle and friction cone: eq. (26) leaves a residual (the plan alone leaves none, 1e-12 N),
-// and beyond max_qp_residual the plan is held. The CoM bound is opened so that only the QP rule acts.
+// A 30 N push for 0.15 s (0.1 s stays within the bound) in single support that the one sole
+// cannot resist within its CoP rectangle and friction cone: eq. (26) leaves a residual (the plan alone leaves none,
+// 1e-12 N), and beyond max_qp_residual the plan is held. The CoM bound is opened so that only the QP rule acts.
 TEST(Supervisor, HoldsWhenTheForceDistributionCannotMeetTheCompliance) {
   SupervisorConfig config;
   config.max_com_error = 1.0, config.max_interaction_error = 1.0;
@@ -205,7 +205,7 @@ TEST(Supervisor, HoldsWhenTheForceDistributionCannotMeetTheCompliance) {
     const ControlTick& t = s.tick();
     if (!pushed) worst_before = std::max(worst_before, t.output->qp_residual);
     if (!pushed && t.reference->balancing.size() == 1) {
-      s.loop.sim.push(0, Vec3(0, 30, 0), Vec3::Zero(), 0.2);
+      s.loop.sim.push(0, Vec3(0, 30, 0), Vec3::Zero(), 0.15);
       pushed = true;
     }
   }
@@ -214,7 +214,7 @@ TEST(Supervisor, HoldsWhenTheForceDistributionCannotMeetTheCompliance) {
   ASSERT_EQ(s.supervisor.mode(), ControlMode::kHold) << s.supervisor.message();
   EXPECT_TRUE(contains(s.changes.back(), "force distribution (26) cannot produce the compliance wrench: residual 5."))
       << s.changes.back();
-  EXPECT_TRUE(s.run(3000)) << "fell while holding";
+  EXPECT_TRUE(s.run(3000)) << "fell while holding; " << s.changes.back();
 }
 
 }  // namespace

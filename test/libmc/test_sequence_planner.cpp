@@ -51,6 +51,46 @@ TEST(SequencePlanner, PaperStairsWithTheHandrail) {
   validate(m, checker, plan);
 }
 
+// Lift-then-step: the first 0.15 m step of the building stairs goes through the two via stances,
+// the sole swing_clearance above the new tread, first over the old placement, then over the
+// new one (IK tolerance 1e-5 m); every waypoint valid, and the plan accounts for its time.
+TEST(SequencePlanner, FootGoesOverTheRiserThroughLiftThenStepStances) {
+  const Model& m = toro();
+  CollisionChecker checker(
+      m, testing::scene_obstacles(load_scene(std::string(MC_CONFIG_DIR) + "/scenes/stairs_building.yaml")),
+      Configuration::neutral(m));
+  const Vec3 l1(0.03, 0.095, 0), l2(0.39, 0.095, 0.15);  // config/scenes/stairs_building.yaml
+  Contact h = rail_contact("H1", 0.20);
+  h.pose.p = Vec3(0.20, 0.55, 0.9 + 0.15 / 0.28 * 0.20);
+  const ContactSequence seq =
+      build_contact_sequence({foot_contact("l_sole", "L1", l1), foot_contact("r_sole", "R1", Vec3(0.03, -0.095, 0))},
+                             {foot_contact("l_sole", "L2", l2)}, {h});
+  SequencePlanOptions o;
+  o.stance = testing::toro_stance_options();
+  const SequencePlan plan = plan_sequence(m, &checker, seq, testing::crouched_start(m), o);
+  ASSERT_TRUE(plan.ok) << plan.message;
+  validate(m, checker, plan);
+  Data d(m);
+  bool over_old = false, over_new = false;
+  const double z = l2.z() + o.swing_clearance;
+  for (const auto& w : plan.waypoints) {
+    forward_kinematics(m, d, w.config);
+    const Vec3 p = frame_pose(m, d, m.frame("l_sole")).p;
+    over_old = over_old || (p - Vec3(l1.x(), l1.y(), z)).norm() < 1e-4;
+    over_new = over_new || (p - Vec3(l2.x(), l2.y(), z)).norm() < 1e-4;
+  }
+  EXPECT_TRUE(over_old);
+  EXPECT_TRUE(over_new);
+  ASSERT_EQ(plan.transitions.size(), seq.size() - 1);
+  double accounted = 0;
+  for (const auto& t : plan.transitions) {
+    EXPECT_GE(t.attempts, 1) << t.name;
+    EXPECT_GT(t.path_nodes, 1) << t.name;
+    accounted += t.stance_time + t.path_time;
+  }
+  EXPECT_LE(accounted, plan.planning_time);
+}
+
 TEST(SequencePlanner, SameSeedSamePlan) {
   const Model& m = toro();
   CollisionChecker checker(m, testing::stairs_obstacles(), Configuration::neutral(m));

@@ -51,6 +51,44 @@ std::vector<Contact> free_contacts(const ContactSequence& seq, size_t k) {
   return out;
 }
 
+// The foot that transition k places: its placement before S_k (in S_k-1) and the new one (in
+// S_k+1). False when the transition does not move a foot from one placement to another.
+bool swing_foot(const ContactSequence& seq, size_t k, Contact& from, Contact& to) {
+  if (k == 0 || k + 1 >= seq.size()) return false;
+  for (const auto& c : seq[k + 1]) {
+    if (c.type != Contact::Type::kUnilateral || has(seq[k], c)) continue;
+    for (const auto& old : seq[k - 1])
+      if (old.end_effector == c.end_effector && !has(seq[k], old)) {
+        from = old, to = c;
+        return true;
+      }
+  }
+  return false;
+}
+
+// Lift-then-step: two stances on S_k with the swing sole `clearance` above the higher of its
+// placements, first over the old one, then over the new one (flat, as placed). CBiRRT then
+// plans a lift, a stride and a descent instead of searching for a way over a riser's nose.
+// Empty when either stance fails.
+std::vector<ComConfiguration> swing_vias(StanceSolver& solver, const ContactSet& holding, const Contact& from,
+                                         const Contact& to, const ComConfiguration& start, double clearance) {
+  const double z = std::max(from.pose.p.z(), to.pose.p.z()) + clearance;
+  std::vector<ComConfiguration> vias;
+  ComConfiguration seed = start;
+  for (const Contact* over : {&from, &to}) {
+    Contact via = *over;
+    via.label = over->label + "^";
+    via.pose.p.z() = z;
+    ContactSet frames = holding;
+    frames.push_back(via);
+    const StanceResult r = solver.solve(frames, seed, &seed, &holding);
+    if (!r.ok()) return {};
+    vias.push_back(r.y);
+    seed = r.y;
+  }
+  return vias;
+}
+
 }  // namespace
 
 SequencePlan plan_sequence(const Model& model, CollisionChecker* checker, const ContactSequence& sequence,
@@ -64,6 +102,7 @@ SequencePlan plan_sequence(const Model& model, CollisionChecker* checker, const 
       if (c.type == Contact::Type::kUnilateral) {
         c.rect_min += options.cop_margin, c.rect_max -= options.cop_margin;
         c.torsional_friction *= options.torsion_scale;
+        c.friction *= options.friction_scale;
         if ((c.rect_min.array() > c.rect_max.array()).any()) {
           SequencePlan plan;
           plan.sequence = sequence;
@@ -156,9 +195,34 @@ SequencePlan plan_all_transitions(const Model& model, CollisionChecker* checker,
       CbirrtOptions po = options.path;
       po.seed = options.path.seed + 104729 * static_cast<uint64_t>(attempt) + k;
       po.free_contacts = free_contacts(sequence, k);
-      po.time_limit = std::min(po.time_limit, std::max(0.1, options.time_limit - elapsed()));
+      // a foot's move through its lift-then-step stances; directly when they or their paths fail
+      std::vector<Eigen::VectorXd> through{previous.q};
+      Contact from, to;
+      if (options.swing_clearance > 0 && swing_foot(sequence, k, from, to)) {
+        const auto via_start = Clock::now();
+        for (const auto& via : swing_vias(retry_solver, sequence[k], from, to, previous, options.swing_clearance))
+          through.push_back(via.q);
+        stats.stance_time += seconds_since(via_start);
+      }
+      through.push_back(shared.y.q);
       const auto path_start = Clock::now();
-      const CbirrtResult path = plan_cbirrt(model, chain_set, checker, previous.q, shared.y.q, po);
+      CbirrtResult path;
+      for (size_t s = 0; s + 1 < through.size(); ++s) {
+        po.time_limit = std::min(options.path.time_limit, std::max(0.1, options.time_limit - elapsed()));
+        CbirrtResult leg = plan_cbirrt(model, chain_set, checker, through[s], through[s + 1], po);
+        if (!leg.solved && through.size() > 2) {  // without the vias
+          through = {previous.q, shared.y.q};
+          s = static_cast<size_t>(-1);
+          path = CbirrtResult();
+          continue;
+        }
+        if (!leg.solved) {
+          path = std::move(leg);
+          break;
+        }
+        path.solved = true;
+        path.path.insert(path.path.end(), leg.path.begin() + (path.path.empty() ? 0 : 1), leg.path.end());
+      }
       stats.path_time += seconds_since(path_start);
       if (!path.solved) {
         reason = "path: " + path.message;

@@ -38,6 +38,12 @@ struct SequencePlanOptions {
   // sole only a quarter of it (BalanceGains::torsional_friction_scale), and a plan counting on
   // more made it shift the centre of pressure to the sole's edge to find the missing yaw moment.
   double torsion_scale = 0.25;
+  // ... and their tangential forces within this share of the friction cone (7): a stance at the
+  // cone's edge left the controller no room for its compliance forces, and the sole crept.
+  double friction_scale = 0.85;
+  // A foot moving between placements goes through two stances with its sole this far above the
+  // higher of them [m], over the old placement, then over the new (lift-then-step); 0: none.
+  double swing_clearance = 0.05;
   // Called after each planned transition (done of total), e.g. to report progress.
   std::function<void(size_t done, size_t total, const std::string& transition)> progress;
 };
