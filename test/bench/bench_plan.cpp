@@ -54,6 +54,15 @@ void run(const char* name, const std::string& scene, const mc::ContactSequence& 
     ok += plan.ok;
     if (!plan.ok && std::getenv("MC_BENCH_VERBOSE"))
       std::fprintf(stderr, "%s seed %d: %s\n", name, seed, plan.message.c_str());
+    if (std::getenv("MC_BENCH_VERBOSE"))
+      for (const auto& t : plan.transitions)
+        if (t.stance_time + t.path_time > 1.0)
+          std::fprintf(stderr, "%s seed %d: %s took %.2f s (stance %.2f s, %d attempts)\n", name, seed, t.name.c_str(),
+                       t.stance_time + t.path_time, t.stance_time, t.attempts);
+    if (std::getenv("MC_BENCH_VERBOSE"))
+      for (const auto& t : plan.transitions)
+        for (const auto& f : t.failures)
+          std::fprintf(stderr, "%s seed %d: %s failed: %s\n", name, seed, t.name.c_str(), f.c_str());
     total.resize(std::max(total.size(), plan.transitions.size()));
     for (size_t k = 0; k < plan.transitions.size(); ++k) {
       total[k].name = plan.transitions[k].name;

@@ -180,11 +180,12 @@ void shortcut(CBiRRTJmulti& planner, std::vector<Eigen::VectorXd>& path, const C
   }
 }
 
-// The start is the previous transition's stance, re-anchored here at this chain's first contact
-// (the other contacts move within the IK's 1 mm): at a constraint's boundary its e_qp can come out
-// at a few 1e-4 N. It is accepted up to 1 mN; it is not published again (it ended the previous
-// path). Every new node and the goal must meet the 1e-6 N of the validity check.
-constexpr double kStartStabilityTolerance = 1e-3;  // [N]
+// The endpoints are stances of the IK, here re-anchored at this chain's first contact (the other
+// contacts move within the IK's 1e-5 m): at a constraint's boundary their e_qp can come out at a
+// few 1e-4 N. They are accepted up to 1 mN: a plan publishes a stance from the IK's own
+// configuration (e_qp <= 1e-6 N), not from this anchoring. Every node CBiRRT adds must meet the
+// 1e-6 N of the validity check.
+constexpr double kStanceStabilityTolerance = 1e-3;  // [N]
 
 std::string check_endpoint(ClosedChain& chain, ChainValidity& validity, const char* name, const Eigen::VectorXd& q,
                            double tolerance) {
@@ -204,10 +205,10 @@ struct ChainProblem {
                const Eigen::VectorXd& q_start, const Eigen::VectorXd& q_goal, const CbirrtOptions& options)
       : chain(model, contacts), validity(model, contacts, checker) {
     validity.allow_free(options.free_contacts);
-    ChainValidity start_validity(model, contacts, checker, kStartStabilityTolerance);
-    start_validity.allow_free(options.free_contacts);
-    problem = check_endpoint(chain, start_validity, "start", q_start, options.manifold_tolerance);
-    if (problem.empty()) problem = check_endpoint(chain, validity, "goal", q_goal, options.manifold_tolerance);
+    ChainValidity stance_validity(model, contacts, checker, kStanceStabilityTolerance);
+    stance_validity.allow_free(options.free_contacts);
+    problem = check_endpoint(chain, stance_validity, "start", q_start, options.manifold_tolerance);
+    if (problem.empty()) problem = check_endpoint(chain, stance_validity, "goal", q_goal, options.manifold_tolerance);
   }
 };
 

@@ -70,8 +70,11 @@ bool swing_foot(const ContactSequence& seq, size_t k, Contact& from, Contact& to
 // placements, first over the old one, then over the new one (flat, as placed). CBiRRT then
 // plans a lift, a stride and a descent instead of searching for a way over a riser's nose.
 // Empty when either stance fails.
-std::vector<ComConfiguration> swing_vias(StanceSolver& solver, const ContactSet& holding, const Contact& from,
-                                         const Contact& to, const ComConfiguration& start, double clearance) {
+std::vector<ComConfiguration> swing_vias(const Model& model, CollisionChecker* checker, const StanceOptions& options,
+                                         const ContactSet& holding, const Contact& from, const Contact& to,
+                                         const ComConfiguration& start, double clearance) {
+  StanceSolver solver(model, options);
+  solver.set_collision_checker(checker);
   const double z = std::max(from.pose.p.z(), to.pose.p.z()) + clearance;
   std::vector<ComConfiguration> vias;
   ComConfiguration seed = start;
@@ -154,6 +157,9 @@ SequencePlan plan_all_transitions(const Model& model, CollisionChecker* checker,
   }
   // paths[k]: the joint path in S_k from y_{k-1} to y_k (k = 0: from the start stance)
   std::vector<std::vector<Eigen::VectorXd>> paths;
+  // per path, its nodes that are stances of the IK (its ends, lift-then-step vias): published
+  // from the IK's configuration, whose e_qp the IK brought to zero, rather than re-anchored
+  std::vector<std::map<size_t, ComConfiguration>> stances;
   ComConfiguration previous = first.y;
   std::mt19937_64 rng(options.stance.seed);
   for (size_t k = 0; k + 1 < sequence.size(); ++k) {
@@ -163,8 +169,9 @@ SequencePlan plan_all_transitions(const Model& model, CollisionChecker* checker,
     const std::string transition = describe(sequence[k]) + " -> " + describe(sequence[k + 1]);
     std::string reason;
     bool done = false;
-    plan.transitions.push_back({transition});
+    plan.transitions.emplace_back();
     TransitionStats& stats = plan.transitions.back();
+    stats.name = transition;
     auto seconds_since = [](Clock::time_point t) { return std::chrono::duration<double>(Clock::now() - t).count(); };
     for (int attempt = 0; attempt <= options.retries && !done; ++attempt) {
       if (elapsed() > options.time_limit) {
@@ -190,30 +197,34 @@ SequencePlan plan_all_transitions(const Model& model, CollisionChecker* checker,
       stats.stance_iterations += shared.iterations, stats.stance_restarts += shared.restarts;
       if (!shared.ok()) {
         reason = "stance: " + shared.message;
+        stats.failures.push_back(reason);
         continue;
       }
       CbirrtOptions po = options.path;
       po.seed = options.path.seed + 104729 * static_cast<uint64_t>(attempt) + k;
       po.free_contacts = free_contacts(sequence, k);
       // a foot's move through its lift-then-step stances; directly when they or their paths fail
-      std::vector<Eigen::VectorXd> through{previous.q};
+      std::vector<ComConfiguration> through{previous};
       Contact from, to;
       if (options.swing_clearance > 0 && swing_foot(sequence, k, from, to)) {
         const auto via_start = Clock::now();
-        for (const auto& via : swing_vias(retry_solver, sequence[k], from, to, previous, options.swing_clearance))
-          through.push_back(via.q);
+        for (const auto& via : swing_vias(model, checker, so, sequence[k], from, to, previous, options.swing_clearance))
+          through.push_back(via);
         stats.stance_time += seconds_since(via_start);
       }
-      through.push_back(shared.y.q);
+      through.push_back(shared.y);
       const auto path_start = Clock::now();
       CbirrtResult path;
+      std::map<size_t, ComConfiguration> path_stances;  // node index -> the IK's stance
       for (size_t s = 0; s + 1 < through.size(); ++s) {
         po.time_limit = std::min(options.path.time_limit, std::max(0.1, options.time_limit - elapsed()));
-        CbirrtResult leg = plan_cbirrt(model, chain_set, checker, through[s], through[s + 1], po);
+        CbirrtResult leg = plan_cbirrt(model, chain_set, checker, through[s].q, through[s + 1].q, po);
         if (!leg.solved && through.size() > 2) {  // without the vias
-          through = {previous.q, shared.y.q};
+          stats.failures.push_back("path through the lift-then-step stances: " + leg.message + "; planned directly");
+          through = {previous, shared.y};
           s = static_cast<size_t>(-1);
           path = CbirrtResult();
+          path_stances.clear();
           continue;
         }
         if (!leg.solved) {
@@ -221,14 +232,18 @@ SequencePlan plan_all_transitions(const Model& model, CollisionChecker* checker,
           break;
         }
         path.solved = true;
+        if (path.path.empty()) path_stances[0] = through[s];
         path.path.insert(path.path.end(), leg.path.begin() + (path.path.empty() ? 0 : 1), leg.path.end());
+        path_stances[path.path.size() - 1] = through[s + 1];
       }
       stats.path_time += seconds_since(path_start);
       if (!path.solved) {
         reason = "path: " + path.message;
+        stats.failures.push_back(reason);
         continue;
       }
       paths.push_back(path.path);
+      stances.push_back(std::move(path_stances));
       stats.path_nodes = static_cast<int>(path.path.size());
       previous = shared.y;
       done = true;
@@ -261,8 +276,13 @@ SequencePlan plan_all_transitions(const Model& model, CollisionChecker* checker,
       PlanWaypoint w;
       w.phase = static_cast<int>(k);
       w.contact_set = static_cast<int>(last && holding.size() == sequence[k + 1].size() ? k + 1 : k);
-      w.config = chain.anchored(paths[k][i]);
-      w.y = to_com_configuration(model, data, w.config);
+      if (const auto it = stances[k].find(i); it != stances[k].end()) {
+        w.y = it->second;
+        w.config = from_com_configuration(model, data, w.y);
+      } else {
+        w.config = chain.anchored(paths[k][i]);
+        w.y = to_com_configuration(model, data, w.config);
+      }
       com_jacobian(model, data);
       force.set_contacts(model, data, holding);
       const auto& fr = force.quasi_static();

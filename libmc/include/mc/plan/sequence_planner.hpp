@@ -65,6 +65,7 @@ struct TransitionStats {
   int stance_iterations = 0, stance_restarts = 0;  // of the IK, all attempts
   double path_time = 0;                            // [s] in CBiRRT, all attempts
   int path_nodes = 0;                              // of the path kept
+  std::vector<std::string> failures;               // why each failed attempt failed
 };
 
 struct SequencePlan {
