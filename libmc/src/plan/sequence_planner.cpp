@@ -69,10 +69,11 @@ bool swing_foot(const ContactSequence& seq, size_t k, Contact& from, Contact& to
 // Lift-then-step: two stances on S_k with the swing sole `clearance` above the higher of its
 // placements, first over the old one, then over the new one (flat, as placed). CBiRRT then
 // plans a lift, a stride and a descent instead of searching for a way over a riser's nose.
-// Empty when either stance fails.
+// Without the first when it fails (a lift too high for the leg over the old placement); empty
+// when the second fails. `why` says which failed and why.
 std::vector<ComConfiguration> swing_vias(const Model& model, CollisionChecker* checker, const StanceOptions& options,
                                          const ContactSet& holding, const Contact& from, const Contact& to,
-                                         const ComConfiguration& start, double clearance) {
+                                         const ComConfiguration& start, double clearance, std::string& why) {
   StanceSolver solver(model, options);
   solver.set_collision_checker(checker);
   const double z = std::max(from.pose.p.z(), to.pose.p.z()) + clearance;
@@ -85,7 +86,11 @@ std::vector<ComConfiguration> swing_vias(const Model& model, CollisionChecker* c
     ContactSet frames = holding;
     frames.push_back(via);
     const StanceResult r = solver.solve(frames, seed, &seed, &holding);
-    if (!r.ok()) return {};
+    if (!r.ok()) {
+      why += (why.empty() ? "stance " : "; stance ") + via.label + ": " + r.message;
+      if (over == &to) return {};
+      continue;  // a lift too high for the leg over the old placement: only the stance over the new one
+    }
     vias.push_back(r.y);
     seed = r.y;
   }
@@ -208,8 +213,11 @@ SequencePlan plan_all_transitions(const Model& model, CollisionChecker* checker,
       Contact from, to;
       if (options.swing_clearance > 0 && swing_foot(sequence, k, from, to)) {
         const auto via_start = Clock::now();
-        for (const auto& via : swing_vias(model, checker, so, sequence[k], from, to, previous, options.swing_clearance))
-          through.push_back(via);
+        std::string why;
+        const auto vias = swing_vias(model, checker, so, sequence[k], from, to, previous, options.swing_clearance, why);
+        if (!why.empty())
+          stats.failures.push_back("lift-then-step " + why + (vias.empty() ? "; planned directly" : ""));
+        through.insert(through.end(), vias.begin(), vias.end());
         stats.stance_time += seconds_since(via_start);
       }
       through.push_back(shared.y);
