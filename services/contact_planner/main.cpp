@@ -41,7 +41,11 @@ mc::rt::ConfigSchema schema() {
   s.add("stance.singular_joints", std::vector<std::string>{"l_knee", "r_knee"}, "joints kept off their zero");
   s.add("stance.cop_margin", std::vector<double>{0.05, 0.025},
         "[m] (x, y) stances keep each sole's centre of pressure this far inside it", 0.0);
+  s.add("stance.friction_scale", 0.85, "stances keep tangential forces within this share of the friction cone", 0.01,
+        1.0);
   s.add("stance.max_restarts", int64_t{8}, "IK restarts with growing perturbations", 0.0, 1000.0);
+  s.add("path.swing_clearance", 0.05,
+        "[m] a moving foot goes through stances with its sole this far above the higher placement; 0: none", 0.0);
   s.add("path.epsilon", 0.05, "[rad] CBiRRT step, eq. (21)", 1e-4, 1.0);
   s.add("path.null_space", true, "project steps into the null space of J_multi, eq. (22)");
   s.add("path.time_limit", 5.0, "[s] per path", 0.01);
@@ -249,6 +253,8 @@ int run(Service& svc) {
   o.stance.singular_joints = cfg.get<std::vector<std::string>>("stance.singular_joints");
   o.stance.max_restarts = static_cast<int>(cfg.get<int64_t>("stance.max_restarts"));
   o.cop_margin = vec2("stance.cop_margin");
+  o.friction_scale = cfg.get<double>("stance.friction_scale");
+  o.swing_clearance = cfg.get<double>("path.swing_clearance");
   o.path.step = cfg.get<double>("path.epsilon");
   o.path.use_null_space = cfg.get<bool>("path.null_space");
   o.path.time_limit = cfg.get<double>("path.time_limit");
