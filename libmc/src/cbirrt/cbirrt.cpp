@@ -192,7 +192,7 @@ std::string check_endpoint(ClosedChain& chain, ChainValidity& validity, const ch
   Eigen::VectorXd e(chain.codimension());
   chain.error(q, e);
   if (e.size() && e.cwiseAbs().maxCoeff() > 10 * tolerance) return std::string(name) + " is not on the closed chain";
-  const std::string why = validity.check(chain.anchored(q));
+  const std::string why = validity.check(chain.anchored(q), kStanceStabilityTolerance);
   return why.empty() ? "" : std::string(name) + " is invalid: " + why;
 }
 
@@ -205,10 +205,8 @@ struct ChainProblem {
                const Eigen::VectorXd& q_start, const Eigen::VectorXd& q_goal, const CbirrtOptions& options)
       : chain(model, contacts), validity(model, contacts, checker) {
     validity.allow_free(options.free_contacts);
-    ChainValidity stance_validity(model, contacts, checker, kStanceStabilityTolerance);
-    stance_validity.allow_free(options.free_contacts);
-    problem = check_endpoint(chain, stance_validity, "start", q_start, options.manifold_tolerance);
-    if (problem.empty()) problem = check_endpoint(chain, stance_validity, "goal", q_goal, options.manifold_tolerance);
+    problem = check_endpoint(chain, validity, "start", q_start, options.manifold_tolerance);
+    if (problem.empty()) problem = check_endpoint(chain, validity, "goal", q_goal, options.manifold_tolerance);
   }
 };
 

@@ -115,7 +115,7 @@ void ChainValidity::allow_free(const std::vector<Contact>& contacts, double dept
   }
 }
 
-std::string ChainValidity::check(const Configuration& config) {
+std::string ChainValidity::check(const Configuration& config, double stability_tolerance) {
   for (int j = 0; j < model_.nq(); ++j) {
     const Joint& jt = model_.joints[j];
     if (jt.has_position_limits && (config.q[j] < jt.lower - 1e-9 || config.q[j] > jt.upper + 1e-9))
@@ -144,7 +144,7 @@ std::string ChainValidity::check(const Configuration& config) {
   force_.set_contacts(model_, data_, contacts_);
   const auto& r = force_.quasi_static();
   using Status = ForceDistributionResult::Status;
-  if (!(r.status == Status::kExact || (r.status == Status::kResidual && r.e_qp <= tolerance_)))
+  if (!(r.status == Status::kExact || (r.status == Status::kResidual && r.e_qp <= stability_tolerance)))
     return "not quasi-statically stable (e_qp " + std::to_string(r.e_qp) + " N)";
   return "";
 }

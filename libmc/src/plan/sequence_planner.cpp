@@ -139,7 +139,8 @@ SequencePlan plan_all_transitions(const Model& model, CollisionChecker* checker,
     plan.message = "invalid sequence: " + bad;
     return plan;
   }
-  auto elapsed = [&] { return std::chrono::duration<double>(Clock::now() - t0).count(); };
+  auto seconds_since = [](Clock::time_point t) { return std::chrono::duration<double>(Clock::now() - t).count(); };
+  auto elapsed = [&] { return seconds_since(t0); };
   if (checker) {  // a contact must touch the environment: a sole its surface, a hand its rail
     for (const auto& set : sequence)
       for (const auto& c : set) {
@@ -177,7 +178,6 @@ SequencePlan plan_all_transitions(const Model& model, CollisionChecker* checker,
     plan.transitions.emplace_back();
     TransitionStats& stats = plan.transitions.back();
     stats.name = transition;
-    auto seconds_since = [](Clock::time_point t) { return std::chrono::duration<double>(Clock::now() - t).count(); };
     for (int attempt = 0; attempt <= options.retries && !done; ++attempt) {
       if (elapsed() > options.time_limit) {
         plan.message = "transition " + std::to_string(k) + " " + transition + ": out of time (" +
@@ -221,28 +221,26 @@ SequencePlan plan_all_transitions(const Model& model, CollisionChecker* checker,
         stats.stance_time += seconds_since(via_start);
       }
       through.push_back(shared.y);
-      const auto path_start = Clock::now();
-      CbirrtResult path;
+      // CBiRRT leg by leg through `points`; the path's nodes that are the IK's stances in `at`
       std::map<size_t, ComConfiguration> path_stances;  // node index -> the IK's stance
-      for (size_t s = 0; s + 1 < through.size(); ++s) {
-        po.time_limit = std::min(options.path.time_limit, std::max(0.1, options.time_limit - elapsed()));
-        CbirrtResult leg = plan_cbirrt(model, chain_set, checker, through[s].q, through[s + 1].q, po);
-        if (!leg.solved && through.size() > 2) {  // without the vias
-          stats.failures.push_back("path through the lift-then-step stances: " + leg.message + "; planned directly");
-          through = {previous, shared.y};
-          s = static_cast<size_t>(-1);
-          path = CbirrtResult();
-          path_stances.clear();
-          continue;
+      auto plan_through = [&](const std::vector<ComConfiguration>& points, std::map<size_t, ComConfiguration>& at) {
+        CbirrtResult joined;
+        at = {{0, points[0]}};
+        for (size_t s = 0; s + 1 < points.size(); ++s) {
+          po.time_limit = std::min(options.path.time_limit, std::max(0.1, options.time_limit - elapsed()));
+          CbirrtResult leg = plan_cbirrt(model, chain_set, checker, points[s].q, points[s + 1].q, po);
+          if (!leg.solved) return leg;
+          joined.path.insert(joined.path.end(), leg.path.begin() + (joined.path.empty() ? 0 : 1), leg.path.end());
+          at[joined.path.size() - 1] = points[s + 1];
         }
-        if (!leg.solved) {
-          path = std::move(leg);
-          break;
-        }
-        path.solved = true;
-        if (path.path.empty()) path_stances[0] = through[s];
-        path.path.insert(path.path.end(), leg.path.begin() + (path.path.empty() ? 0 : 1), leg.path.end());
-        path_stances[path.path.size() - 1] = through[s + 1];
+        joined.solved = true;
+        return joined;
+      };
+      const auto path_start = Clock::now();
+      CbirrtResult path = plan_through(through, path_stances);
+      if (!path.solved && through.size() > 2) {  // without the vias
+        stats.failures.push_back("path through the lift-then-step stances: " + path.message + "; planned directly");
+        path = plan_through({previous, shared.y}, path_stances);
       }
       stats.path_time += seconds_since(path_start);
       if (!path.solved) {

@@ -61,7 +61,9 @@ class ChainValidity {
   ChainValidity(const Model& model, const std::vector<Contact>& contacts, CollisionChecker* checker,
                 double stability_tolerance = 1e-6);
   // "" when valid; requires `config` anchored (e.g. from ClosedChain::anchored).
-  std::string check(const Configuration& config);
+  std::string check(const Configuration& config) { return check(config, tolerance_); }
+  // ... with e_qp up to `stability_tolerance` [N] counting as zero.
+  std::string check(const Configuration& config, double stability_tolerance);
   // Contacts of end effectors that are free on this path but start or end it in contact (a
   // foot lifting off or touching down, a hand leaving or taking the rail): a hand may close
   // around its rail; a foot within `near` of one of these contacts may touch anything to within
