@@ -28,6 +28,8 @@ mc::rt::ConfigSchema schema() {
   s.add("state_rate", 1000.0, "EST_ROBOT_STATE rate [Hz] (at most 1/timestep)", 1.0, 100000.0);
   s.add("solver_iterations", int64_t{100}, "contact solver iterations at most", 1.0, 10000.0);
   s.add("solver_residual", 1e-6, "the solver stops early below this squared velocity residual", 0.0);
+  s.add("solver_sor", 1.0, "over-relaxation of the Gauss-Seidel contact solver", 0.1, 1.9);
+  s.add("contact.warm_start", 0.85, "contacts start from this fraction of the last step's impulses; 0: off", 0.0, 1.0);
   s.add("contact.stiffness", 0.0, "[N/m]; 0: rigid contacts", 0.0);
   s.add("contact.damping", 0.0, "[N s/m]", 0.0);
   s.add("contact.erp", 0.6, "penetration recovery per step (0.2, Bullet's default, lets loaded soles creep)", 0.0, 1.0);
@@ -291,6 +293,8 @@ int run(Service& svc) {
   sc.timestep = cfg.get<double>("timestep");
   sc.solver_iterations = static_cast<int>(cfg.get<int64_t>("solver_iterations"));
   sc.solver_residual = cfg.get<double>("solver_residual");
+  sc.solver_sor = cfg.get<double>("solver_sor");
+  sc.contact_warm_start = cfg.get<double>("contact.warm_start");
   sc.contact_stiffness = cfg.get<double>("contact.stiffness");
   sc.contact_damping = cfg.get<double>("contact.damping");
   sc.contact_erp = cfg.get<double>("contact.erp");

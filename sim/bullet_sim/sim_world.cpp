@@ -18,6 +18,7 @@
 #include <stdexcept>
 #include <unordered_map>
 
+#include "contact_solver.hpp"
 #include "mc/model/kinematics.hpp"
 
 namespace mc {
@@ -44,7 +45,7 @@ struct SimWorld::Internals {
   btDefaultCollisionConfiguration collision_config;
   btCollisionDispatcher dispatcher{&collision_config};
   btDbvtBroadphase broadphase;
-  btMultiBodyConstraintSolver solver;
+  WarmStartedContactSolver solver;
   btMultiBodyDynamicsWorld world{&dispatcher, &broadphase, &solver, &collision_config};
   std::vector<std::unique_ptr<btCollisionShape>> shapes;
   std::vector<std::unique_ptr<btMultiBodyLinkCollider>> colliders;
@@ -92,6 +93,8 @@ SimWorld::SimWorld(const Model& model, const Scene& scene, const SimConfig& conf
   info.m_erp2 = config.contact_erp;                               // contacts
   info.m_erp = 0.2;  // joint limits and grasps: Bullet's default (higher costs solver time)
   info.m_globalCfm = 0;
+  info.m_warmstartingFactor = config.contact_warm_start;
+  info.m_sor = config.solver_sor;
   w.addMultiBody(&mb, kRobotGroup, kSceneGroup | (config.self_collision ? kRobotGroup : 0));
   add_colliders();
   add_scene();

@@ -22,9 +22,15 @@ class btCollisionShape;
 namespace mc {
 
 struct SimConfig {
-  double timestep = 0.001;         // [s]
-  int solver_iterations = 100;     // at most
-  double solver_residual = 1e-6;   // squared velocity residual at which the solver stops early
+  double timestep = 0.001;        // [s]
+  int solver_iterations = 100;    // at most
+  double solver_residual = 1e-6;  // squared velocity residual at which the solver stops early
+  // Successive over-relaxation of the Gauss-Seidel contact solver. 1.3 (ODE's default) cuts
+  // the iterations of TORO standing on the stairs from 19 to 14 but leaves a robot dropped on
+  // the ground jittering (kinetic energy 0.02 J after 5 s instead of 1e-4 J): Bullet's 1 kept.
+  double solver_sor = 1.0;
+  // Contacts start from this fraction of the previous step's impulses (contact_solver.hpp); 0: off.
+  double contact_warm_start = 0.85;
   double robot_friction = 1.0;     // multiplies the scene's friction
   double contact_stiffness = 0.0;  // [N/m]; 0: rigid contacts (Bullet's constraint solver)
   double contact_damping = 0.0;    // [N s/m]; with contact_stiffness

@@ -33,25 +33,32 @@ int main() {
   for (int j = 0; j < model.nq(); ++j)
     kp[j] = 8 * model.joints[j].effort_limit, kd[j] = 0.1 * model.joints[j].effort_limit;
 
-  const int steps = 10000;
-  std::vector<double> us;
-  us.reserve(steps);
+  // Five runs of 10 s simulated from the same state: the median real-time factor (this VM's
+  // wall clock varies by tens of percent between runs), the step-time percentiles of all.
+  const int steps = 10000, runs = 5;
+  std::vector<double> us, factors;
+  us.reserve(steps * runs);
   long iterations = 0;
-  const auto start = Clock::now();
-  for (int i = 0; i < steps; ++i) {
-    const auto a = Clock::now();
-    const mc::SimState s = sim.state();
-    sim.set_joint_torques(tau_static + kp.cwiseProduct(c.q - s.config.q) - kd.cwiseProduct(s.nu.tail(model.nq())));
-    sim.step();
-    iterations += sim.solver_iterations_used();
-    us.push_back(std::chrono::duration<double, std::micro>(Clock::now() - a).count());
+  for (int run = 0; run < runs; ++run) {
+    sim.reset();
+    const auto start = Clock::now();
+    for (int i = 0; i < steps; ++i) {
+      const auto a = Clock::now();
+      const mc::SimState s = sim.state();
+      sim.set_joint_torques(tau_static + kp.cwiseProduct(c.q - s.config.q) - kd.cwiseProduct(s.nu.tail(model.nq())));
+      sim.step();
+      iterations += sim.solver_iterations_used();
+      us.push_back(std::chrono::duration<double, std::micro>(Clock::now() - a).count());
+    }
+    factors.push_back(sim.time() / std::chrono::duration<double>(Clock::now() - start).count());
   }
-  const double wall = std::chrono::duration<double>(Clock::now() - start).count();
   std::sort(us.begin(), us.end());
-  std::printf("BENCH sim_stairs_realtime_factor %.2f x\n", sim.time() / wall);
+  std::sort(factors.begin(), factors.end());
+  std::printf("BENCH sim_stairs_realtime_factor %.2f x\n", factors[runs / 2]);
+  std::printf("BENCH sim_stairs_realtime_factor_best %.2f x\n", factors.back());
   std::printf("BENCH sim_stairs_step_p50 %.2f us\n", us[us.size() / 2]);
   std::printf("BENCH sim_stairs_step_p99 %.2f us\n", us[us.size() * 99 / 100]);
-  std::printf("BENCH sim_stairs_solver_iterations_mean %.1f 1\n", double(iterations) / steps);
+  std::printf("BENCH sim_stairs_solver_iterations_mean %.1f 1\n", double(iterations) / (steps * runs));
   std::printf("BENCH sim_load_model_and_scene %.2f ms\n", load_ms);
   std::printf("BENCH sim_stairs_contacts %zu 1\n", sim.contacts().size());
   return 0;

@@ -211,11 +211,18 @@ TEST(SimWorld, GraspHoldsUnderA200NewtonPullAndReleases) {
 }
 
 // A joint PD around the initial posture plus, as feed-forward, the quasi-static torques of
-// libmc's force distribution for the two-foot stance (eq. 27): the robot should not move at
-// all, and Bullet's ground must carry exactly the weight libmc distributed.
-TEST(SimWorld, StandsUnderJointPdWithFeetStill) {
+// libmc's force distribution for the two-foot stance (eq. 27), for `steps` ticks.
+struct Standing {
+  Vec3 l_slide, r_slide;      // sole displacements [m]
+  double base_height_change;  // [m]
+  double contact_fz;          // total vertical contact force at the end [N]
+  double sensor_fz;           // the ankle F/T sensors' vertical forces, world frame [N]
+  double mean_iterations;     // of the contact solver
+};
+
+Standing stand_under_pd(const SimConfig& config, int steps) {
   const Model& m = toro();
-  SimWorld sim(m, flat_ground(), SimConfig{});
+  SimWorld sim(m, flat_ground(), config);
   const Configuration c = standing(m, 0.15);
   sim.reset(c);
   Data d(m);
@@ -235,24 +242,54 @@ TEST(SimWorld, StandsUnderJointPdWithFeetStill) {
   Eigen::VectorXd kp(m.nq()), kd(m.nq());
   for (int j = 0; j < m.nq(); ++j) kp[j] = 8.0 * m.joints[j].effort_limit, kd[j] = 0.1 * m.joints[j].effort_limit;
   const Vec3 l0 = sole("l_sole"), r0 = sole("r_sole");
-  for (int i = 0; i < 10000; ++i) {
+  long iterations = 0;
+  for (int i = 0; i < steps; ++i) {
     const SimState s = sim.state();
     sim.set_joint_torques(tau_static + kp.cwiseProduct(c.q - s.config.q) - kd.cwiseProduct(s.nu.tail(m.nq())));
     sim.step();
+    iterations += sim.solver_iterations_used();
   }
-  EXPECT_LT((sole("l_sole") - l0).norm(), 0.001);
-  EXPECT_LT((sole("r_sole") - r0).norm(), 0.001);
-  EXPECT_NEAR(sim.state().config.base_position.z(), c.base_position.z(), 0.002);  // still up, barely sagging
-  double fz = 0;
-  for (const auto& k : sim.contacts()) fz += k.force.z();
-  EXPECT_NEAR(fz, m.total_mass * 9.81, 1e-3 * m.total_mass * 9.81);
-  // the ankle F/T sensors read the ground's wrench: together the weight
-  double sensors = 0;
+  Standing r;
+  r.l_slide = sole("l_sole") - l0;
+  r.r_slide = sole("r_sole") - r0;
+  r.base_height_change = sim.state().config.base_position.z() - c.base_position.z();
+  r.contact_fz = 0;
+  for (const auto& k : sim.contacts()) r.contact_fz += k.force.z();
+  r.sensor_fz = 0;
   for (const char* ft : {"l_ankle_ft", "r_ankle_ft"}) {
     forward_kinematics(m, d, sim.state().config);
-    sensors += (frame_pose(m, d, m.frame(ft)).R * sim.sensor_wrench(m.frame(ft)).head<3>()).z();
+    r.sensor_fz += (frame_pose(m, d, m.frame(ft)).R * sim.sensor_wrench(m.frame(ft)).head<3>()).z();
   }
-  EXPECT_NEAR(sensors, m.total_mass * 9.81, 1e-3 * m.total_mass * 9.81);
+  r.mean_iterations = double(iterations) / steps;
+  return r;
+}
+
+// The robot should not move at all, and Bullet's ground must carry exactly the weight libmc
+// distributed.
+TEST(SimWorld, StandsUnderJointPdWithFeetStill) {
+  const Model& m = toro();
+  const Standing r = stand_under_pd(SimConfig{}, 10000);
+  EXPECT_LT(r.l_slide.norm(), 0.001);
+  EXPECT_LT(r.r_slide.norm(), 0.001);
+  EXPECT_NEAR(r.base_height_change, 0, 0.002);  // still up, barely sagging
+  EXPECT_NEAR(r.contact_fz, m.total_mass * 9.81, 1e-3 * m.total_mass * 9.81);
+  // the ankle F/T sensors read the ground's wrench: together the weight
+  EXPECT_NEAR(r.sensor_fz, m.total_mass * 9.81, 1e-3 * m.total_mass * 9.81);
+}
+
+// Warm-started contacts (contact_solver.hpp) reach the same standing equilibrium as Bullet's
+// cold start in fewer iterations: same soles and heights to 0.1 mm, same ground force to 0.1%.
+TEST(SimWorld, WarmStartedContactsConvergeFasterToTheSameEquilibrium) {
+  const Model& m = toro();
+  SimConfig cold;
+  cold.contact_warm_start = 0;
+  const Standing a = stand_under_pd(cold, 2000), b = stand_under_pd(SimConfig{}, 2000);
+  ASSERT_GT(SimConfig{}.contact_warm_start, 0);
+  EXPECT_LT(b.mean_iterations, 0.95 * a.mean_iterations);
+  EXPECT_LT((a.l_slide - b.l_slide).norm(), 1e-4);
+  EXPECT_LT((a.r_slide - b.r_slide).norm(), 1e-4);
+  EXPECT_NEAR(a.base_height_change, b.base_height_change, 1e-4);
+  EXPECT_NEAR(a.contact_fz, b.contact_fz, 1e-3 * m.total_mass * 9.81);
 }
 
 TEST(SimWorld, RunsAreBitIdentical) {
