@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <chrono>
+#include <cmath>
 #include <cstdio>
 #include <map>
 #include <random>
@@ -74,8 +75,13 @@ bool swing_foot(const ContactSequence& seq, size_t k, Contact& from, Contact& to
 std::vector<ComConfiguration> swing_vias(const Model& model, CollisionChecker* checker, const StanceOptions& options,
                                          const ContactSet& holding, const Contact& from, const Contact& to,
                                          const ComConfiguration& start, double clearance, std::string& why) {
-  StanceSolver solver(model, options);
-  solver.set_collision_checker(checker);
+  // The via over the old placement is the one the leg often cannot reach (a lift too high for
+  // its joint limits) and the move does without it: few restarts for it.
+  StanceOptions over_old = options;
+  over_old.max_restarts = std::min(options.max_restarts, 2);
+  StanceSolver old_solver(model, over_old), new_solver(model, options);
+  old_solver.set_collision_checker(checker);
+  new_solver.set_collision_checker(checker);
   const double z = std::max(from.pose.p.z(), to.pose.p.z()) + clearance;
   std::vector<ComConfiguration> vias;
   ComConfiguration seed = start;
@@ -85,7 +91,7 @@ std::vector<ComConfiguration> swing_vias(const Model& model, CollisionChecker* c
     via.pose.p.z() = z;
     ContactSet frames = holding;
     frames.push_back(via);
-    const StanceResult r = solver.solve(frames, seed, &seed, &holding);
+    const StanceResult r = (over == &from ? old_solver : new_solver).solve(frames, seed, &seed, &holding);
     if (!r.ok()) {
       why += (why.empty() ? "stance " : "; stance ") + via.label + ": " + r.message;
       if (over == &to) return {};
@@ -227,7 +233,8 @@ SequencePlan plan_all_transitions(const Model& model, CollisionChecker* checker,
         CbirrtResult joined;
         at = {{0, points[0]}};
         for (size_t s = 0; s + 1 < points.size(); ++s) {
-          po.time_limit = std::min(options.path.time_limit, std::max(0.1, options.time_limit - elapsed()));
+          po.time_limit = std::min({options.path.time_limit, options.first_path_time_limit * std::pow(2.0, attempt),
+                                    std::max(0.1, options.time_limit - elapsed())});
           CbirrtResult leg = plan_cbirrt(model, chain_set, checker, points[s].q, points[s + 1].q, po);
           if (!leg.solved) return leg;
           joined.path.insert(joined.path.end(), leg.path.begin() + (joined.path.empty() ? 0 : 1), leg.path.end());
@@ -238,7 +245,10 @@ SequencePlan plan_all_transitions(const Model& model, CollisionChecker* checker,
       };
       const auto path_start = Clock::now();
       CbirrtResult path = plan_through(through, path_stances);
-      if (!path.solved && through.size() > 2) {  // without the vias
+      // Without the vias when a via's stance cannot be an endpoint; not when a leg's search ran
+      // out of time: the direct path has the same shared stance to reach and, over the stairs
+      // benchmarks, never found it either; a retry with a new stance is the better use of time.
+      if (!path.solved && through.size() > 2 && path.nodes == 0) {
         stats.failures.push_back("path through the lift-then-step stances: " + path.message + "; planned directly");
         path = plan_through({previous, shared.y}, path_stances);
       }

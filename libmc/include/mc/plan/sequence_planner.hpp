@@ -22,7 +22,11 @@ namespace mc {
 struct SequencePlanOptions {
   StanceOptions stance;
   CbirrtOptions path;
-  int retries = 4;           // new IK seeds per failed transition
+  int retries = 4;  // new IK seeds per failed transition
+  // CBiRRT's budget on a transition's first attempt [s], doubling with each retry up to
+  // path.time_limit: a path between two stances takes tens of milliseconds, or, when a stance
+  // sits in a pocket of its chain's manifold, is not found in any time; new stances are cheaper.
+  double first_path_time_limit = 1.0;
   double time_limit = 30.0;  // [s] for the whole plan
   // min-jerk limits: CoM [m/s, m/s^2], hip [rad/s, rad/s^2], joints, forces [N/s, N/s^2]
   double com_velocity = 0.1, com_acceleration = 0.5;
