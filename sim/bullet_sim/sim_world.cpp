@@ -13,6 +13,7 @@
 #include <BulletDynamics/Featherstone/btMultiBodyJointLimitConstraint.h>
 #include <BulletDynamics/Featherstone/btMultiBodyLinkCollider.h>
 #include <BulletDynamics/Featherstone/btMultiBodyPoint2Point.h>
+#include <LinearMath/btAabbUtil2.h>
 
 #include <limits>
 #include <stdexcept>
@@ -54,6 +55,9 @@ struct SimWorld::Internals {
   std::vector<char> limit_active;                                        // in the world this step
   std::unordered_map<const btCollisionObject*, int> body_of;             // robot colliders
   std::unordered_map<const btCollisionObject*, std::string> name_of;     // scene objects
+  // Released hands still around their rails: they collide again once apart (an opening gripper
+  // lets the rail out; a compliant contact between overlapping shapes would clamp them).
+  std::vector<std::pair<btCollisionObject*, btCollisionObject*>> releasing;  // (hand, rail)
   mutable Data data;
   explicit Internals(const Model& m) : data(m) {}
 };
@@ -271,11 +275,30 @@ void SimWorld::step() {
   pushes_.erase(std::remove_if(pushes_.begin(), pushes_.end(), [](const Push& p) { return p.steps_left <= 0; }),
                 pushes_.end());
   update_limits();
+  release_separated();
   in_->world.stepSimulation(config_.timestep, 0, config_.timestep);
   time_ += config_.timestep;
   const Vec3 v = base_origin_velocity();
   base_acceleration_ = (v - last_base_velocity_) / config_.timestep;
   last_base_velocity_ = v;
+}
+
+void SimWorld::release_separated() {
+  auto apart = [](const btCollisionObject* a, const btCollisionObject* b) {
+    btVector3 a_min, a_max, b_min, b_max;
+    a->getCollisionShape()->getAabb(a->getWorldTransform(), a_min, a_max);
+    b->getCollisionShape()->getAabb(b->getWorldTransform(), b_min, b_max);
+    return !TestAabbAgainstAabb2(a_min, a_max, b_min, b_max);
+  };
+  auto& r = in_->releasing;
+  for (auto it = r.begin(); it != r.end();) {
+    if (apart(it->first, it->second)) {
+      it->second->setIgnoreCollisionCheck(it->first, false);
+      it = r.erase(it);
+    } else {
+      ++it;
+    }
+  }
 }
 
 void SimWorld::update_limits() {
@@ -403,6 +426,8 @@ std::string SimWorld::grasp(const std::string& frame, const std::string& shape_n
   g->rail = static_object(shape_name);
   // (on the rail's side: btMultiBodyLinkCollider ignores its own list for static objects)
   if (g->hand && g->rail) g->rail->setIgnoreCollisionCheck(g->hand, true);
+  auto& r = in_->releasing;
+  r.erase(std::remove(r.begin(), r.end(), std::make_pair(g->hand, g->rail)), r.end());
   grasps_.push_back(std::move(g));
   return "";
 }
@@ -411,7 +436,7 @@ std::string SimWorld::release(const std::string& frame) {
   for (auto it = grasps_.begin(); it != grasps_.end(); ++it) {
     if ((*it)->frame != frame) continue;
     in_->world.removeMultiBodyConstraint((*it)->constraint.get());
-    if ((*it)->hand && (*it)->rail) (*it)->rail->setIgnoreCollisionCheck((*it)->hand, false);
+    if ((*it)->hand && (*it)->rail) in_->releasing.emplace_back((*it)->hand, (*it)->rail);
     grasps_.erase(it);
     return "";
   }

@@ -31,13 +31,18 @@ struct SimConfig {
   double solver_sor = 1.0;
   // Contacts start from this fraction of the previous step's impulses (contact_solver.hpp); 0: off.
   double contact_warm_start = 0.85;
-  double robot_friction = 1.0;     // multiplies the scene's friction
-  double contact_stiffness = 0.0;  // [N/m]; 0: rigid contacts (Bullet's constraint solver)
-  double contact_damping = 0.0;    // [N s/m]; with contact_stiffness
-  // Error reduction of contacts (penetration recovery per step; Bullet's m_erp2). Its default 0.2
-  // let a loaded sole on three manifold points creep and turn (1 cm over 10 s at |f_t| / f_n =
-  // 0.05, far inside the friction cone); 0.6 holds it, and the drop, standing and force tests
-  // still pass. Joint limits and grasps keep 0.2.
+  double robot_friction = 1.0;  // multiplies the scene's friction
+  // Compliant robot contacts, per contact point (a sole has four): a rubber sole's 1e6 N/m sinks
+  // 0.1 mm under TORO standing. Rigid contacts (stiffness 0) recover penetration through the
+  // velocity (no split impulse for multibodies): a loaded sole bounced between its heel and toe
+  // edges and left the ground for single steps under 540 N, at 1 kHz, and crept 1-3 cm in the
+  // one-foot-and-hand phases of the stairs climbs; compliant, it stays within 2 mm.
+  double contact_stiffness = 1e6;  // [N/m]; 0: rigid contacts with contact_erp
+  double contact_damping = 6e3;    // [N s/m]; with contact_stiffness
+  // Error reduction of rigid contacts (penetration recovery per step; Bullet's m_erp2). Its
+  // default 0.2 let a loaded sole on three manifold points creep and turn (1 cm over 10 s at
+  // |f_t| / f_n = 0.05, far inside the friction cone); 0.6 holds it. Joint limits and grasps
+  // keep 0.2.
   double contact_erp = 0.6;
   bool self_collision = false;
   bool joint_limits = true;
@@ -127,6 +132,7 @@ class SimWorld {
   void add_scene();
   void sync_colliders();
   void update_limits();
+  void release_separated();           // released hands collide with their rails again once apart
   Vec3 base_origin_velocity() const;  // world frame, without building a whole state
   btCollisionObject* collider_of(int body) const;
   btCollisionObject* static_object(const std::string& name) const;
