@@ -100,15 +100,18 @@ ChainValidity::ChainValidity(const Model& model, const std::vector<Contact>& con
   }
 }
 
-void ChainValidity::allow_free(const std::vector<Contact>& contacts, double depth, double clearance, double near) {
-  grazing_depth_ = depth, free_clearance_ = clearance, near_ = near;
+void ChainValidity::allow_free(const std::vector<Contact>& contacts, double depth, double clearance, double near,
+                               double near_clearance) {
+  grazing_depth_ = depth, free_clearance_ = clearance, near_ = near, near_clearance_ = near_clearance;
   for (const auto& c : contacts) {
     const int frame = model_.frame(c.end_effector);
     const int body = model_.frames[frame].body;
     if (c.type == Contact::Type::kUnilateral) {
       auto it = std::find_if(free_feet_.begin(), free_feet_.end(), [&](const FreeFoot& f) { return f.body == body; });
-      if (it == free_feet_.end()) it = free_feet_.insert(free_feet_.end(), FreeFoot{body, frame, {}});
+      if (it == free_feet_.end()) it = free_feet_.insert(free_feet_.end(), FreeFoot{body, frame, {}, {}});
       it->contacts.push_back(c.pose.p);
+      if (checker_)  // as the stance IK finds a sole's surface
+        for (int o : checker_->obstacles_near(c.pose.p, 0.005)) it->surfaces.push_back(o);
     } else if (checker_) {
       for (int o : checker_->obstacles_near(c.pose.p, 0.05)) allowed_.emplace_back(body, o);
     }
@@ -136,8 +139,14 @@ std::string ChainValidity::check(const Configuration& config, double stability_t
       const Vec3 p = frame_pose(model_, data_, foot->frame).p;
       bool near_contact = false;
       for (const auto& c : foot->contacts) near_contact |= (p - c).norm() < near_;
-      if (near_contact ? hit.distance <= -grazing_depth_ : hit.distance < free_clearance_)
-        return (near_contact ? "collision " : "swing foot clearance ") + checker_->describe(hit);
+      const bool own_surface =
+          hit.environment && std::find(foot->surfaces.begin(), foot->surfaces.end(), hit.other) != foot->surfaces.end();
+      if (near_contact && own_surface) {
+        if (hit.distance <= -grazing_depth_) return "collision " + checker_->describe(hit);
+        continue;
+      }
+      if (hit.distance < (near_contact ? near_clearance_ : free_clearance_))
+        return "swing foot clearance " + checker_->describe(hit);
     }
   }
   com_jacobian(model_, data_);

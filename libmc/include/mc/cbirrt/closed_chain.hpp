@@ -66,11 +66,13 @@ class ChainValidity {
   std::string check(const Configuration& config, double stability_tolerance);
   // Contacts of end effectors that are free on this path but start or end it in contact (a
   // foot lifting off or touching down, a hand leaving or taking the rail): a hand may close
-  // around its rail; a foot within `near` of one of these contacts may touch anything to within
-  // `depth`, and elsewhere keeps `clearance` from everything (a swing foot that grazes a step
-  // edge in the plan hits it under any tracking error).
+  // around its rail; a foot within `near` of one of these contacts may touch the surface it
+  // stands on to within `depth` and keeps `near_clearance` from everything else (the next
+  // riser: a toe that grazes it while lifting off hits it under any tracking error; 4 mm is
+  // below the 5 mm the stance IK accepts, so its stances are valid ends), and elsewhere keeps
+  // `clearance` from everything.
   void allow_free(const std::vector<Contact>& contacts, double depth = 0.002, double clearance = 0.01,
-                  double near = 0.05);
+                  double near = 0.05, double near_clearance = 0.004);
 
  private:
   const Model& model_;
@@ -80,9 +82,10 @@ class ChainValidity {
   struct FreeFoot {
     int body = 0, frame = 0;
     std::vector<Vec3> contacts;  // where it lifts off or touches down
+    std::vector<int> surfaces;   // the obstacles these contacts are on
   };
   std::vector<FreeFoot> free_feet_;
-  double grazing_depth_ = 0, free_clearance_ = 0, near_ = 0;
+  double grazing_depth_ = 0, free_clearance_ = 0, near_ = 0, near_clearance_ = 0;
   double tolerance_;
   Data data_;
   ForceDistribution force_;
