@@ -195,9 +195,14 @@ double StanceSolver::merit(const std::vector<Contact>& contacts, const ComConfig
   for (int j : singular_) singular += std::pow(std::max(0.0, options_.singularity_margin - std::fabs(y.q[j])), 2);
   double posture = 0;
   if (reference) posture = (reference->q - y.q).squaredNorm();
+  // Clearance counts only below 3/4 of collision_distance: the level pushes every pair out to
+  // collision_distance, but a stance is accepted from half of it, and a merit that kept
+  // rewarding the last millimetres would rank a stance unstable by 0.1 N with 1 cm clearance
+  // above a stable one with 6 mm, and the search would stall there.
+  const double counted = 0.75 * options_.collision_distance;
   double penetration = 0;
   for (bool env : {false, true})
-    for (const auto& p : collisions(env)) penetration += std::pow(options_.collision_distance - p.distance, 2);
+    for (const auto& p : collisions(env)) penetration += std::pow(std::max(0.0, counted - p.distance), 2);
   // priorities as weights: 1 mm at a contact ~ 1% of the weight unbalanced ~ 10 mrad past a limit
   return 1e6 * e.squaredNorm() + 1e4 * eqp * eqp + 1e4 * limits + 1e4 * penetration + 1e2 * singular + 1e-3 * posture;
 }
@@ -303,6 +308,9 @@ StanceResult StanceSolver::solve(const std::vector<Contact>& contacts, const Com
         case StanceOptions::Level::kEnvironmentCollision: {
           const auto& hits = options_.levels[l] == StanceOptions::Level::kSelfCollision ? self_hits : env_hits;
           for (const auto& p : hits) {
+            // a pair the merit no longer counts (see merit()) takes no degrees of freedom from
+            // the levels below
+            if (p.distance >= 0.75 * options_.collision_distance) continue;
             // finite-difference gradient of the penetration-signed distance
             VectorXd grad(nv);
             const double h = 1e-6;
