@@ -143,8 +143,7 @@ bool StanceSolver::polish(const std::vector<Contact>& contacts, ComConfiguration
       if (jt.has_position_limits && (y.q[j] < jt.lower - 1e-9 || y.q[j] > jt.upper + 1e-9)) within_limits = false;
     }
     bool clear = true;
-    for (bool env : {false, true})
-      for (const auto& p : collisions(env)) clear = clear && p.distance > 0.5 * options_.collision_distance;
+    for (const auto& p : collisions()) clear = clear && p.distance > 0.5 * options_.collision_distance;
     if (err <= 1 && eqp <= options_.stability_tolerance && within_limits && clear) return true;
     evaluate(y);
     contact_errors(contacts, e0, J0);
@@ -170,13 +169,10 @@ bool StanceSolver::polish(const std::vector<Contact>& contacts, ComConfiguration
   return false;
 }
 
-std::vector<CollisionDistance> StanceSolver::collisions(bool environment) {
-  std::vector<CollisionDistance> out;
-  if (!collision_) return out;
+std::vector<CollisionDistance> StanceSolver::collisions() {
+  if (!collision_) return {};
   collision_->update(data_);
-  for (const auto& p : collision_->close_pairs(options_.collision_distance))
-    if (p.environment == environment) out.push_back(p);
-  return out;
+  return collision_->close_pairs(options_.collision_distance);
 }
 
 double StanceSolver::merit(const std::vector<Contact>& contacts, const ComConfiguration& y,
@@ -201,8 +197,7 @@ double StanceSolver::merit(const std::vector<Contact>& contacts, const ComConfig
   // above a stable one with 6 mm, and the search would stall there.
   const double counted = 0.75 * options_.collision_distance;
   double penetration = 0;
-  for (bool env : {false, true})
-    for (const auto& p : collisions(env)) penetration += std::pow(std::max(0.0, counted - p.distance), 2);
+  for (const auto& p : collisions()) penetration += std::pow(std::max(0.0, counted - p.distance), 2);
   // priorities as weights: 1 mm at a contact ~ 1% of the weight unbalanced ~ 10 mrad past a limit
   return 1e6 * e.squaredNorm() + 1e4 * eqp * eqp + 1e4 * limits + 1e4 * penetration + 1e2 * singular + 1e-3 * posture;
 }
@@ -257,7 +252,8 @@ StanceResult StanceSolver::solve(const std::vector<Contact>& contacts, const Com
       if (jt.has_position_limits && (y.q[j] < jt.lower - 1e-9 || y.q[j] > jt.upper + 1e-9)) within_limits = false;
     }
     const bool reached = pos_only <= options_.position_tolerance && ori_err <= options_.orientation_tolerance;
-    const std::vector<CollisionDistance> self_hits = collisions(false), env_hits = collisions(true);
+    std::vector<CollisionDistance> self_hits, env_hits;
+    for (const auto& p : collisions()) (p.environment ? env_hits : self_hits).push_back(p);
     bool clear = true;
     for (const auto* hits : {&self_hits, &env_hits})
       for (const auto& p : *hits) clear = clear && p.distance > 0.5 * options_.collision_distance;

@@ -96,8 +96,8 @@ class StanceSolver {
   ComConfiguration moved(const ComConfiguration& y, const Eigen::VectorXd& dy) const;
   double merit(const std::vector<Contact>& contacts, const ComConfiguration& y, const ComConfiguration* reference);
   bool polish(const std::vector<Contact>& contacts, ComConfiguration& y);
-  // Pairs closer than collision_distance at the evaluated configuration (self or environment).
-  std::vector<CollisionDistance> collisions(bool environment);
+  // Pairs closer than collision_distance at the evaluated configuration (self and environment).
+  std::vector<CollisionDistance> collisions();
 
   const Model& model_;
   StanceOptions options_;
