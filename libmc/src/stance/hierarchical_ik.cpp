@@ -283,22 +283,29 @@ StanceResult StanceSolver::solve(const std::vector<Contact>& contacts, const Com
     }
 
     // ----- lower levels (eqs. 13-15), from the lowest up
+    // Joint limits: a violated limit is a row of the joint-limit level; a joint only within
+    // `joint_limit_margin` of its limit is pushed back at the singularity level, below stability.
+    // As one level, the margin rows took the degrees of freedom that stability needed (a hip roll
+    // 12 mrad and an elbow 19 mrad from their limits in the one-foot-and-hand stances of the
+    // stairs: e_qp stuck at 0.14 N, 7 restarts), although the merit only counts violations.
+    auto limit_rows = [&](bool violated, std::vector<std::pair<double, VectorXd>>& rows) {
+      for (int j = 0; j < nq; ++j) {
+        const Joint& jt = model_.joints[j];
+        if (!jt.has_position_limits) continue;
+        const double lo = jt.lower + options_.joint_limit_margin, hi = jt.upper - options_.joint_limit_margin;
+        const bool beyond = y.q[j] < jt.lower || y.q[j] > jt.upper;
+        if (beyond != violated || (y.q[j] >= lo && y.q[j] <= hi)) continue;
+        VectorXd row = VectorXd::Zero(nv);
+        row[6 + j] = 1;
+        rows.emplace_back((y.q[j] < lo ? lo : hi) - y.q[j], row);
+      }
+    };
     VectorXd dy_next = VectorXd::Zero(nv);
     for (int l = static_cast<int>(options_.levels.size()) - 1; l >= 0; --l) {
       std::vector<std::pair<double, VectorXd>> rows;  // (error, Jacobian row)
       switch (options_.levels[l]) {
         case StanceOptions::Level::kJointLimits:
-          for (int j = 0; j < nq; ++j) {
-            const Joint& jt = model_.joints[j];
-            if (!jt.has_position_limits) continue;
-            const double lo = jt.lower + options_.joint_limit_margin, hi = jt.upper - options_.joint_limit_margin;
-            VectorXd row = VectorXd::Zero(nv);
-            row[6 + j] = 1;
-            if (y.q[j] < lo)
-              rows.emplace_back(lo - y.q[j], row);
-            else if (y.q[j] > hi)
-              rows.emplace_back(hi - y.q[j], row);
-          }
+          limit_rows(true, rows);  // limits violated
           break;
         case StanceOptions::Level::kSelfCollision:
         case StanceOptions::Level::kEnvironmentCollision: {
@@ -333,6 +340,7 @@ StanceResult StanceSolver::solve(const std::vector<Contact>& contacts, const Com
           }
           break;
         case StanceOptions::Level::kSingularity:
+          limit_rows(false, rows);  // joints within the margin of a limit, not beyond it
           for (int j : singular_) {
             const Joint& jt = model_.joints[j];
             // the side of zero the joint's range lies on (knees bend one way)

@@ -4,8 +4,8 @@
 //   (11)-(15)  dy = K J0^+ dx + N0 dy_1,  dy_l = K_l J_l^+ e_l + N_l dy_{l+1},  dy_L = K_L J_L^+ e_L
 // with level 0 the contact frames of the set (eq. 10: dx = x_d - x(y)) and lower levels, in a
 // configurable order, the constraints of Sec. V-A:
-//   - joint position limits (analytic Jacobian; a level is active only where it is violated
-//     or within a margin of its limit),
+//   - joint position limits (analytic Jacobian; rows only where a limit is violated; a joint
+//     merely within a margin of its limit is pushed back at the singularity level),
 //   - quasi-static stability: e_qp of eq. (18), from the force distribution with the contact
 //     model (6)-(9) and the torque limits (17), as the inequality e_qp <= 0 with a
 //     finite-difference Jacobian along the motions that keep the contact frames (eq. 18 used
