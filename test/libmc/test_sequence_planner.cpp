@@ -49,6 +49,13 @@ TEST(SequencePlanner, PaperStairsWithTheHandrail) {
   ASSERT_TRUE(plan.ok) << plan.message;
   EXPECT_GT(plan.duration, 0.0);
   validate(m, checker, plan);
+  // A level that takes the degrees of freedom stability needs stalls the IK into restarts: with
+  // the joint-limit margins above stability this plan took 8 restarts and 1642 iterations (now 1
+  // and 235).
+  int restarts = 0, iterations = 0;
+  for (const auto& t : plan.transitions) restarts += t.stance_restarts, iterations += t.stance_iterations;
+  EXPECT_LE(restarts, 3);
+  EXPECT_LE(iterations, 800);
 }
 
 // Lift-then-step: the first 0.15 m step of the building stairs goes through the two via stances,
