@@ -195,9 +195,8 @@ double StanceSolver::merit(const std::vector<Contact>& contacts, const ComConfig
   // collision_distance, but a stance is accepted from half of it, and a merit that kept
   // rewarding the last millimetres would rank a stance unstable by 0.1 N with 1 cm clearance
   // above a stable one with 6 mm, and the search would stall there.
-  const double counted = 0.75 * options_.collision_distance;
   double penetration = 0;
-  for (const auto& p : collisions()) penetration += std::pow(std::max(0.0, counted - p.distance), 2);
+  for (const auto& p : collisions()) penetration += std::pow(std::max(0.0, counted_clearance() - p.distance), 2);
   // priorities as weights: 1 mm at a contact ~ 1% of the weight unbalanced ~ 10 mrad past a limit
   return 1e6 * e.squaredNorm() + 1e4 * eqp * eqp + 1e4 * limits + 1e4 * penetration + 1e2 * singular + 1e-3 * posture;
 }
@@ -210,8 +209,7 @@ StanceResult StanceSolver::solve(const std::vector<Contact>& contacts, const Com
   if (collision_) {  // feet touch their supports, hands their rails
     std::vector<std::pair<int, int>> allowed;
     for (size_t i = 0; i < contacts.size(); ++i) {
-      const double tolerance = contacts[i].type == Contact::Type::kUnilateral ? 0.005 : 0.05;
-      for (int o : collision_->obstacles_near(contacts[i].pose.p, tolerance))
+      for (int o : collision_->contact_surfaces(contacts[i].pose.p, contacts[i].type == Contact::Type::kUnilateral))
         allowed.emplace_back(model_.frames[frames_[i]].body, o);
     }
     collision_->set_allowed(allowed);
@@ -313,7 +311,7 @@ StanceResult StanceSolver::solve(const std::vector<Contact>& contacts, const Com
           for (const auto& p : hits) {
             // a pair the merit no longer counts (see merit()) takes no degrees of freedom from
             // the levels below
-            if (p.distance >= 0.75 * options_.collision_distance) continue;
+            if (p.distance >= counted_clearance()) continue;
             // finite-difference gradient of the penetration-signed distance
             VectorXd grad(nv);
             const double h = 1e-6;

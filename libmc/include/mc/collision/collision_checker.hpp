@@ -46,6 +46,11 @@ class CollisionChecker {
   void set_allowed(std::vector<std::pair<int, int>> body_obstacle) { allowed_ = std::move(body_obstacle); }
   // The obstacles a point lies on or within `tolerance` of: the supports of a contact.
   std::vector<int> obstacles_near(const Vec3& point, double tolerance) const;
+  // The obstacles a contact at `point` holds on: within 5 mm of a sole (unilateral), within 5 cm
+  // of a grasp point (the rail's axis is inside the closed gripper, its surface a rail radius away).
+  std::vector<int> contact_surfaces(const Vec3& point, bool unilateral) const {
+    return obstacles_near(point, unilateral ? 0.005 : 0.05);
+  }
 
   // Places the robot shapes from the kinematics in `data` (after forward_kinematics).
   void update(const Data& data);

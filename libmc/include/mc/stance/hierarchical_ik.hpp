@@ -98,6 +98,8 @@ class StanceSolver {
   bool polish(const std::vector<Contact>& contacts, ComConfiguration& y);
   // Pairs closer than collision_distance at the evaluated configuration (self and environment).
   std::vector<CollisionDistance> collisions();
+  // Below this distance a pair counts in the merit and takes a row in its level (see merit()).
+  double counted_clearance() const { return 0.75 * options_.collision_distance; }
 
   const Model& model_;
   StanceOptions options_;
