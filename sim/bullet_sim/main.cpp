@@ -30,8 +30,8 @@ mc::rt::ConfigSchema schema() {
   s.add("solver_residual", 1e-6, "the solver stops early below this squared velocity residual", 0.0);
   s.add("solver_sor", 1.0, "over-relaxation of the Gauss-Seidel contact solver", 0.1, 1.9);
   s.add("contact.warm_start", 0.85, "contacts start from this fraction of the last step's impulses; 0: off", 0.0, 1.0);
-  s.add("contact.stiffness", 1e6, "[N/m] per contact point; 0: rigid contacts (which bounce under load)", 0.0);
-  s.add("contact.damping", 6e3, "[N s/m] per contact point", 0.0);
+  s.add("contact.stiffness", 3e6, "[N/m] per contact point; 0: rigid contacts (which bounce under load)", 0.0);
+  s.add("contact.damping", 1e4, "[N s/m] per contact point", 0.0);
   s.add("contact.erp", 0.6, "penetration recovery per step of rigid contacts (0.2 lets loaded soles creep)", 0.0, 1.0);
   s.add("contact.friction_anchors", true, "contacts stick where made until friction breaks");
   s.add("robot_friction", 1.0, "multiplies each scene shape's friction", 0.0);

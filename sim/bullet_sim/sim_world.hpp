@@ -32,13 +32,15 @@ struct SimConfig {
   // Contacts start from this fraction of the previous step's impulses (contact_solver.hpp); 0: off.
   double contact_warm_start = 0.85;
   double robot_friction = 1.0;  // multiplies the scene's friction
-  // Compliant robot contacts, per contact point (a sole has four): a rubber sole's 1e6 N/m sinks
-  // 0.1 mm under TORO standing. Rigid contacts (stiffness 0) recover penetration through the
-  // velocity (no split impulse for multibodies): a loaded sole bounced between its heel and toe
-  // edges and left the ground for single steps under 540 N, at 1 kHz, and crept 1-3 cm in the
-  // one-foot-and-hand phases of the stairs climbs; compliant, it stays within 2 mm.
-  double contact_stiffness = 1e6;  // [N/m]; 0: rigid contacts with contact_erp
-  double contact_damping = 6e3;    // [N s/m]; with contact_stiffness
+  // Compliant robot contacts, per contact point (a sole has four): 3e6 N/m sinks 0.03 mm under
+  // TORO standing, and the damping makes a point on a 9 kg share of the robot about critically
+  // damped. Rigid contacts (stiffness 0) recover penetration through the velocity (no split
+  // impulse for multibodies): a loaded sole bounced between its heel and toe edges and left the
+  // ground for single steps under 540 N, at 1 kHz, and crept 1-3 cm in the one-foot-and-hand
+  // phases of the stairs climbs; compliant, it stays within 2 mm. 1e6 N/m let the impacts of a
+  // passive robot collapsing after a drop sink up to 6.4 mm; 3e6, at most 4.8 mm (2-10 cm drops).
+  double contact_stiffness = 3e6;  // [N/m]; 0: rigid contacts with contact_erp
+  double contact_damping = 1e4;    // [N s/m]; with contact_stiffness
   // Error reduction of rigid contacts (penetration recovery per step; Bullet's m_erp2). Its
   // default 0.2 let a loaded sole on three manifold points creep and turn (1 cm over 10 s at
   // |f_t| / f_n = 0.05, far inside the friction cone); 0.6 holds it. Joint limits and grasps

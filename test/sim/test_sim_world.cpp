@@ -46,22 +46,26 @@ double potential(const Model& m, const Configuration& c) {
   return -m.total_mass * m.gravity.dot(d.com);
 }
 
+// From three heights: the collapse after landing is chaotic (a change of 1e-7 m in the height
+// moves the worst impact from one foot to the other), so one drop says little.
 TEST(SimWorld, PassiveRobotDroppedOnGroundComesToRest) {
   const Model& m = toro();
-  SimWorld sim(m, flat_ground(), SimConfig{});
-  Configuration c = standing(m);
-  c.base_position.z() += 0.05;
-  sim.reset(c);
-  double worst_penetration = 0;
-  for (int i = 0; i < 5000; ++i) {
-    sim.step();
-    for (const auto& k : sim.contacts()) worst_penetration = std::max(worst_penetration, k.penetration);
-    ASSERT_TRUE(sim.state().nu.allFinite()) << "exploded at step " << i;
+  for (const double height : {0.02, 0.05, 0.10}) {
+    SimWorld sim(m, flat_ground(), SimConfig{});
+    Configuration c = standing(m);
+    c.base_position.z() += height;
+    sim.reset(c);
+    double worst_penetration = 0;
+    for (int i = 0; i < 5000; ++i) {
+      sim.step();
+      for (const auto& k : sim.contacts()) worst_penetration = std::max(worst_penetration, k.penetration);
+      ASSERT_TRUE(sim.state().nu.allFinite()) << "exploded at step " << i << " from " << height << " m";
+    }
+    EXPECT_LT(worst_penetration, 0.005) << "from " << height << " m";
+    EXPECT_LT(sim.kinetic_energy(), 0.01) << "still moving after 5 s, from " << height << " m";
+    EXPECT_GT(sim.state().config.base_position.z(), 0.05);  // on the ground, not through it
+    EXPECT_LT(sim.state().config.base_position.z(), 1.1);
   }
-  EXPECT_LT(worst_penetration, 0.005);
-  EXPECT_LT(sim.kinetic_energy(), 0.01) << "still moving after 5 s";
-  EXPECT_GT(sim.state().config.base_position.z(), 0.05);  // on the ground, not through it
-  EXPECT_LT(sim.state().config.base_position.z(), 1.1);
 }
 
 // Worst deviation of the total energy over 10 s, and the largest kinetic energy reached.
