@@ -99,6 +99,8 @@ SimWorld::SimWorld(const Model& model, const Scene& scene, const SimConfig& conf
   info.m_globalCfm = 0;
   info.m_warmstartingFactor = config.contact_warm_start;
   info.m_sor = config.solver_sor;
+  in_->solver.set_link_basis_rows(config.link_basis_contact_rows);
+  in_->solver.set_check_rows(config.check_contact_rows);
   w.addMultiBody(&mb, kRobotGroup, kSceneGroup | (config.self_collision ? kRobotGroup : 0));
   add_colliders();
   add_scene();
@@ -196,6 +198,10 @@ void SimWorld::add_scene() {
     in_->shapes.push_back(std::move(shape));
     in_->statics.push_back(std::move(object));
   }
+}
+
+const ContactRowCheck& SimWorld::contact_row_check() const {
+  return in_->solver.row_check();
 }
 
 int SimWorld::solver_iterations_used() const {

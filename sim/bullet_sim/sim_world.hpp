@@ -12,6 +12,7 @@
 #include <vector>
 
 #include "bullet_model.hpp"
+#include "contact_row_check.hpp"
 #include "scene.hpp"
 
 class btMultiBodyDynamicsWorld;
@@ -31,7 +32,11 @@ struct SimConfig {
   double solver_sor = 1.0;
   // Contacts start from this fraction of the previous step's impulses (contact_solver.hpp); 0: off.
   double contact_warm_start = 0.85;
-  double robot_friction = 1.0;  // multiplies the scene's friction
+  // Contact rows built from each link's six spatial Jacobians (contact_solver.hpp: the same
+  // rows, a fifth of a standing robot's step less); false: by Bullet's own code, the reference.
+  bool link_basis_contact_rows = true;
+  bool check_contact_rows = false;  // tests: Bullet builds every row too (contact_row_check())
+  double robot_friction = 1.0;      // multiplies the scene's friction
   // Compliant robot contacts, per contact point (a sole has four): 3e6 N/m sinks 0.03 mm under
   // TORO standing, and the damping makes a point on a 9 kg share of the robot about critically
   // damped. Rigid contacts (stiffness 0) recover penetration through the velocity (no split
@@ -119,6 +124,9 @@ class SimWorld {
   // that frame and taken about its origin: what a 6-axis F/T sensor there reads, less the
   // inertia of the part beyond it.
   Eigen::Matrix<double, 6, 1> sensor_wrench(int frame) const;
+
+  // With SimConfig::check_contact_rows: how far our contact rows were from Bullet's so far.
+  const ContactRowCheck& contact_row_check() const;
 
   // The raw multibody, for tests.
   const BulletModel& bullet() const { return *bullet_; }

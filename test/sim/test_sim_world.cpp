@@ -296,6 +296,41 @@ TEST(SimWorld, WarmStartedContactsConvergeFasterToTheSameEquilibrium) {
   EXPECT_NEAR(a.contact_fz, b.contact_fz, 1e-3 * m.total_mass * 9.81);
 }
 
+// The contact rows built from each link's spatial basis (contact_rows.cpp) are Bullet's own
+// rows up to rounding, at every step of a robot dropped onto its soles (contacts made point by
+// point: one-point links solved directly, four-point soles from the basis), held by a joint PD,
+// then pushed sideways until its soles load their friction. (Trajectories cannot be compared
+// over seconds: a change of 1e-13 m in the initial height alone grows to 2 mm/s in 0.2 s in
+// Bullet's own solver, through its clamped, early-stopped Gauss-Seidel iterations.)
+TEST(SimWorld, LinkBasisContactRowsAreBulletsRows) {
+  const Model& m = toro();
+  SimConfig config;
+  config.check_contact_rows = true;
+  ASSERT_TRUE(config.link_basis_contact_rows);
+  SimWorld sim(m, flat_ground(), config);
+  Configuration c = standing(m, 0.15);
+  c.base_position.z() += 0.01;
+  sim.reset(c);
+  Eigen::VectorXd kp(m.nq()), kd(m.nq());
+  for (int j = 0; j < m.nq(); ++j) kp[j] = 8.0 * m.joints[j].effort_limit, kd[j] = 0.1 * m.joints[j].effort_limit;
+  size_t most_contacts = 0, fewest_contacts = 100;
+  for (int i = 0; i < 1000; ++i) {
+    if (i == 400) sim.push(0, Vec3(0, 150, 0), Vec3::Zero(), 0.3);
+    const SimState s = sim.state();
+    sim.set_joint_torques(kp.cwiseProduct(c.q - s.config.q) - kd.cwiseProduct(s.nu.tail(m.nq())));
+    sim.step();
+    const size_t n = sim.contacts().size();
+    most_contacts = std::max(most_contacts, n);
+    if (n > 0) fewest_contacts = std::min(fewest_contacts, n);
+  }
+  EXPECT_GE(most_contacts, 8u);    // both soles on four points: the basis
+  EXPECT_LE(fewest_contacts, 2u);  // single points at touch-down: direct rows
+  const ContactRowCheck& check = sim.contact_row_check();
+  EXPECT_GT(check.rows, 1000 * 8 * 3 / 2);
+  // rounding: a row is a sum of six products instead of one pass
+  EXPECT_LT(check.worst, 1e-9) << check.what;
+}
+
 TEST(SimWorld, RunsAreBitIdentical) {
   const Model& m = toro();
   auto run = [&] {
