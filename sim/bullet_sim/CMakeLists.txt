@@ -1,5 +1,5 @@
 # The simulated world (no LCM) and the bullet_sim service around it.
-add_library(mc_sim contact_rows.cpp contact_solver.cpp scene.cpp sim_world.cpp)
+add_library(mc_sim contact_iterations.cpp contact_rows.cpp contact_solver.cpp scene.cpp sim_world.cpp)
 target_include_directories(mc_sim PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(mc_sim PUBLIC mc_bullet_model PRIVATE yaml-cpp)
 

@@ -21,21 +21,13 @@ namespace mc {
 
 namespace {
 
-// A link's contact rows reuse its basis once they are at least as many as the basis' six
-// solves (one contact point has three rows: solved directly).
-constexpr int kRowsForBasis = 6;
-
 const btMultiBodyLinkCollider* link_collider(const btCollisionObject* object) {
   return btMultiBodyLinkCollider::upcast(object);
 }
 
-int rows_per_point(const btContactSolverInfo& info) {
-  return info.m_solverMode & SOLVER_USE_2_FRICTION_DIRECTIONS ? 3 : 2;
-}
-
 }  // namespace
 
-bool WarmStartedContactSolver::builds_rows_of(const btPersistentManifold& manifold) const {
+bool MultiBodyContactSolver::builds_rows_of(const btPersistentManifold& manifold) const {
   const btMultiBodyLinkCollider* a = link_collider(manifold.getBody0());
   const btMultiBodyLinkCollider* b = link_collider(manifold.getBody1());
   if ((a != nullptr) == (b != nullptr)) return false;  // one multibody link against one body
@@ -50,29 +42,23 @@ bool WarmStartedContactSolver::builds_rows_of(const btPersistentManifold& manifo
   return true;
 }
 
-void WarmStartedContactSolver::convertContacts(btPersistentManifold** manifolds, int num_manifolds,
-                                               const btContactSolverInfo& info) {
-  if (!link_basis_rows_ ||
-      (info.m_solverMode & (SOLVER_USE_ARTICULATED_WARMSTARTING | SOLVER_ENABLE_FRICTION_DIRECTION_CACHING))) {
-    btMultiBodyConstraintSolver::convertContacts(manifolds, num_manifolds, info);
-    return;
-  }
+void MultiBodyContactSolver::convertContacts(btPersistentManifold** manifolds, int num_manifolds,
+                                             const btContactSolverInfo& info) {
   bases_.clear();
   basis_data_.resize(0);
-  for (int m = 0; m < num_manifolds; ++m) {
-    const btPersistentManifold& manifold = *manifolds[m];
-    if (!builds_rows_of(manifold)) continue;
-    const btMultiBodyLinkCollider* collider = link_collider(manifold.getBody0());
-    if (!collider) collider = link_collider(manifold.getBody1());
-    int points = 0;
-    for (int i = 0; i < manifold.getNumContacts(); ++i)
-      points += manifold.getContactPoint(i).getDistance() <= manifold.getContactProcessingThreshold();
-    basis_of(*collider->m_multiBody, collider->m_link).rows += points * rows_per_point(info);
+  normal_rows_.clear();
+  friction_rows_.clear();
+  if (!link_space_ ||
+      (info.m_solverMode & (SOLVER_USE_ARTICULATED_WARMSTARTING | SOLVER_ENABLE_FRICTION_DIRECTION_CACHING))) {
+    btMultiBodyConstraintSolver::convertContacts(manifolds, num_manifolds, info);
+    normal_rows_.resize(m_multiBodyNormalContactConstraints.size());  // Bullet's rows, every one
+    friction_rows_.resize(m_multiBodyFrictionContactConstraints.size());
+    return;
   }
   // In the manifolds' order, as Bullet does (the Gauss-Seidel sweeps follow the rows' order).
   for (int m = 0; m < num_manifolds; ++m) {
     btPersistentManifold* manifold = manifolds[m];
-    if (builds_rows_of(*manifold) && check_rows_)
+    if (builds_rows_of(*manifold) && checking_)
       convert_and_check(*manifold, info);
     else if (builds_rows_of(*manifold))
       convert_manifold(*manifold, info);
@@ -80,12 +66,14 @@ void WarmStartedContactSolver::convertContacts(btPersistentManifold** manifolds,
       convertMultiBodyContact(manifold, info);
     else
       convertContact(manifold, info);
+    normal_rows_.resize(m_multiBodyNormalContactConstraints.size());  // Bullet's rows: no link row
+    friction_rows_.resize(m_multiBodyFrictionContactConstraints.size());
   }
   // the multibody constraints (joint limits, grasps): Bullet's conversion with no manifolds
   btMultiBodyConstraintSolver::convertContacts(nullptr, 0, info);
 }
 
-void WarmStartedContactSolver::convert_manifold(btPersistentManifold& manifold, const btContactSolverInfo& info) {
+void MultiBodyContactSolver::convert_manifold(btPersistentManifold& manifold, const btContactSolverInfo& info) {
   btCollisionObject* objects[2] = {const_cast<btCollisionObject*>(manifold.getBody0()),
                                    const_cast<btCollisionObject*>(manifold.getBody1())};
   const btMultiBodyLinkCollider* colliders[2] = {link_collider(objects[0]), link_collider(objects[1])};
@@ -112,8 +100,9 @@ void WarmStartedContactSolver::convert_manifold(btPersistentManifold& manifold, 
     }
     const int normal_index = m_multiBodyNormalContactConstraints.size();
     btMultiBodySolverConstraint& normal = m_multiBodyNormalContactConstraints.expandNonInitializing();
+    normal_rows_.resize(m_multiBodyNormalContactConstraints.size());
     init(normal, point);
-    setup_row(normal, point.m_normalWorldOnB, point, info, false);
+    setup_row(normal, normal_rows_.back(), point.m_normalWorldOnB, point, info, false);
     normal.m_frictionIndex = m_multiBodyFrictionContactConstraints.size();
 
     btPlaneSpace1(point.m_normalWorldOnB, point.m_lateralFrictionDir1, point.m_lateralFrictionDir2);
@@ -121,17 +110,19 @@ void WarmStartedContactSolver::convert_manifold(btPersistentManifold& manifold, 
     point.m_lateralFrictionDir2.normalize();
     for (int k = 0; k < (two_directions ? 2 : 1); ++k) {
       btMultiBodySolverConstraint& friction = m_multiBodyFrictionContactConstraints.expandNonInitializing();
+      friction_rows_.resize(m_multiBodyFrictionContactConstraints.size());
       init(friction, point);
       friction.m_frictionIndex = normal_index;
-      setup_row(friction, k == 0 ? point.m_lateralFrictionDir1 : point.m_lateralFrictionDir2, point, info, true);
+      setup_row(friction, friction_rows_.back(), k == 0 ? point.m_lateralFrictionDir1 : point.m_lateralFrictionDir2,
+                point, info, true);
     }
     if (two_directions && (info.m_solverMode & SOLVER_DISABLE_VELOCITY_DEPENDENT_FRICTION_DIRECTION))
       point.m_contactPointFlags |= BT_CONTACT_FLAG_LATERAL_FRICTION_INITIALIZED;
   }
 }
 
-void WarmStartedContactSolver::setup_row(btMultiBodySolverConstraint& row, const btVector3& direction,
-                                         btManifoldPoint& point, const btContactSolverInfo& info, bool friction) {
+void MultiBodyContactSolver::setup_row(btMultiBodySolverConstraint& row, LinkRow& link_row, const btVector3& direction,
+                                       btManifoldPoint& point, const btContactSolverInfo& info, bool friction) {
   const btScalar dt = info.m_timeStep;
   // CFM and ERP: a compliant contact's stiffness k and damping d give cfm = 1 / (dt k + d),
   // erp = dt k / (dt k + d)
@@ -164,14 +155,15 @@ void WarmStartedContactSolver::setup_row(btMultiBodySolverConstraint& row, const
     }
     const btVector3& origin = link < 0 ? body->getBasePos() : body->getLink(link).m_cachedWorldTransform.getOrigin();
     moment = (at - origin).cross(n);
-    fill_jacobian(*body, link, at, n, velocity_index, jacobian_index);
-    const int dofs = body->getNumDofs() + 6;
-    const btScalar* jacobian = &m_data.m_jacobians[jacobian_index];
-    const btScalar* unit_response = &m_data.m_deltaVelocitiesUnitImpulse[jacobian_index];
-    const btScalar* velocity = body->getVelocityVector();
-    for (int i = 0; i < dofs; ++i) {
-      diagonal += jacobian[i] * unit_response[i];
-      relative_velocity += velocity[i] * jacobian[i];
+    describe_row(*body, link, at, n, link_row, velocity_index);
+    jacobian_index = -1;  // materialize_row() fills it when Bullet's code needs it
+    // Bullet's J M^-1 J^T and J v, from the link's: w^T (J_l M^-1 J_l^T) w and w . (J_l v)
+    const LinkBasis& basis = bases_[link_row.basis];
+    for (int i = 0; i < 6; ++i) {
+      btScalar inertia_w = 0;
+      for (int k = 0; k < 6; ++k) inertia_w += basis.inverse_inertia[i + 6 * k] * link_row.wrench[k];
+      diagonal += link_row.wrench[i] * inertia_w;
+      relative_velocity += link_row.wrench[i] * basis.velocity[i];
     }
   };
   side(row.m_multiBodyA, row.m_linkA, row.m_solverBodyIdA, point.getPositionWorldOnA(), direction, row.m_deltaVelAindex,
@@ -210,15 +202,33 @@ void WarmStartedContactSolver::setup_row(btMultiBodySolverConstraint& row, const
   row.m_appliedPushImpulse = 0;
 }
 
-WarmStartedContactSolver::LinkBasis& WarmStartedContactSolver::basis_of(const btMultiBody& body, int link) {
-  for (LinkBasis& basis : bases_)
-    if (basis.body == &body && basis.link == link) return basis;
-  bases_.push_back(LinkBasis{&body, link, 0, -1});
-  return bases_.back();
+int MultiBodyContactSolver::basis_of(btMultiBody& body, int link) {
+  for (size_t b = 0; b < bases_.size(); ++b)
+    if (bases_[b].body == &body && bases_[b].link == link) return int(b);
+  const int dofs = body.getNumDofs() + 6;
+  LinkBasis basis{&body, link, basis_data_.size(), {}, {}};
+  basis_data_.resize(basis.offset + 12 * dofs);
+  const btVector3& origin = link < 0 ? body.getBasePos() : body.getLink(link).m_cachedWorldTransform.getOrigin();
+  for (int k = 0; k < 6; ++k) {
+    btVector3 angular(0, 0, 0), linear(0, 0, 0);
+    (k < 3 ? angular : linear)[k % 3] = 1;
+    btScalar* jacobian = &basis_data_[basis.offset + k * dofs];
+    body.fillConstraintJacobianMultiDof(link, origin, angular, linear, jacobian, m_data.scratch_r, m_data.scratch_v,
+                                        m_data.scratch_m);
+    body.calcAccelerationDeltasMultiDof(jacobian, &basis_data_[basis.offset + (6 + k) * dofs], m_data.scratch_r,
+                                        m_data.scratch_v);
+  }
+  LinkBasis& added = bases_.emplace_back(basis);
+  using Basis = Eigen::Map<const Eigen::Matrix<double, Eigen::Dynamic, 6>>;
+  const Basis jacobians(&basis_data_[basis.offset], dofs, 6), responses(&basis_data_[basis.offset + 6 * dofs], dofs, 6);
+  Eigen::Map<Eigen::Matrix<double, 6, 6>>(added.inverse_inertia) = jacobians.transpose().lazyProduct(responses);
+  Eigen::Map<Eigen::Matrix<double, 6, 1>>(added.velocity) =
+      jacobians.transpose().lazyProduct(Eigen::Map<const Eigen::VectorXd>(body.getVelocityVector(), dofs));
+  return int(bases_.size()) - 1;
 }
 
-void WarmStartedContactSolver::fill_jacobian(btMultiBody& body, int link, const btVector3& point,
-                                             const btVector3& direction, int& velocity_index, int& jacobian_index) {
+void MultiBodyContactSolver::describe_row(btMultiBody& body, int link, const btVector3& point,
+                                          const btVector3& direction, LinkRow& link_row, int& velocity_index) {
   const int dofs = body.getNumDofs() + 6;
   velocity_index = body.getCompanionId();
   if (velocity_index < 0) {  // the multibody's first row in this solve: its velocity change
@@ -226,43 +236,36 @@ void WarmStartedContactSolver::fill_jacobian(btMultiBody& body, int link, const 
     body.setCompanionId(velocity_index);
     m_data.m_deltaVelocities.resize(velocity_index + dofs);
   }
-  jacobian_index = m_data.m_jacobians.size();
-  m_data.m_jacobians.resize(jacobian_index + dofs);
-  m_data.m_deltaVelocitiesUnitImpulse.resize(jacobian_index + dofs);
-  btScalar* jacobian = &m_data.m_jacobians[jacobian_index];
-  btScalar* unit_response = &m_data.m_deltaVelocitiesUnitImpulse[jacobian_index];
-
-  LinkBasis& basis = basis_of(body, link);
-  if (basis.rows < kRowsForBasis) {
-    body.fillContactJacobianMultiDof(link, point, direction, jacobian, m_data.scratch_r, m_data.scratch_v,
-                                     m_data.scratch_m);
-    body.calcAccelerationDeltasMultiDof(jacobian, unit_response, m_data.scratch_r, m_data.scratch_v);
-    return;
-  }
+  link_row.basis = basis_of(body, link);
   const btVector3& origin = link < 0 ? body.getBasePos() : body.getLink(link).m_cachedWorldTransform.getOrigin();
-  if (basis.offset < 0) {
-    basis.offset = basis_data_.size();
-    basis_data_.resize(basis.offset + 12 * dofs);
-    for (int k = 0; k < 6; ++k) {
-      btVector3 angular(0, 0, 0), linear(0, 0, 0);
-      (k < 3 ? angular : linear)[k % 3] = 1;
-      btScalar* column = &basis_data_[basis.offset + k * dofs];
-      body.fillConstraintJacobianMultiDof(link, origin, angular, linear, column, m_data.scratch_r, m_data.scratch_v,
-                                          m_data.scratch_m);
-      body.calcAccelerationDeltasMultiDof(column, &basis_data_[basis.offset + (6 + k) * dofs], m_data.scratch_r,
-                                          m_data.scratch_v);
-    }
-  }
   const btVector3 moment = (point - origin).cross(direction);
-  Eigen::Matrix<double, 6, 1> weight;  // the wrench at the origin
-  weight << moment[0], moment[1], moment[2], direction[0], direction[1], direction[2];
-  using Basis = Eigen::Map<const Eigen::Matrix<double, Eigen::Dynamic, 6>>;  // a column per direction
-  Eigen::Map<Eigen::VectorXd>(jacobian, dofs).noalias() = Basis(&basis_data_[basis.offset], dofs, 6) * weight;
-  Eigen::Map<Eigen::VectorXd>(unit_response, dofs).noalias() =
-      Basis(&basis_data_[basis.offset + 6 * dofs], dofs, 6) * weight;
+  for (int k = 0; k < 3; ++k) link_row.wrench[k] = moment[k], link_row.wrench[3 + k] = direction[k];
 }
 
-void WarmStartedContactSolver::convert_and_check(btPersistentManifold& manifold, const btContactSolverInfo& info) {
+void MultiBodyContactSolver::materialize_row(btMultiBodySolverConstraint& row, const LinkRow& link_row) {
+  int& index = row.m_multiBodyA ? row.m_jacAindex : row.m_jacBindex;
+  if (link_row.basis < 0 || index >= 0) return;
+  const LinkBasis& basis = bases_[link_row.basis];
+  const int dofs = basis.body->getNumDofs() + 6;
+  index = m_data.m_jacobians.size();
+  m_data.m_jacobians.resize(index + dofs);
+  m_data.m_deltaVelocitiesUnitImpulse.resize(index + dofs);
+  const Eigen::Map<const Eigen::Matrix<double, 6, 1>> wrench(link_row.wrench);
+  using Basis = Eigen::Map<const Eigen::Matrix<double, Eigen::Dynamic, 6>>;  // a column per direction
+  Eigen::Map<Eigen::VectorXd>(&m_data.m_jacobians[index], dofs).noalias() =
+      Basis(&basis_data_[basis.offset], dofs, 6).lazyProduct(wrench);
+  Eigen::Map<Eigen::VectorXd>(&m_data.m_deltaVelocitiesUnitImpulse[index], dofs).noalias() =
+      Basis(&basis_data_[basis.offset + 6 * dofs], dofs, 6).lazyProduct(wrench);
+}
+
+void MultiBodyContactSolver::materialize_rows() {
+  for (int i = 0; i < m_multiBodyNormalContactConstraints.size(); ++i)
+    materialize_row(m_multiBodyNormalContactConstraints[i], normal_rows_[i]);
+  for (int i = 0; i < m_multiBodyFrictionContactConstraints.size(); ++i)
+    materialize_row(m_multiBodyFrictionContactConstraints[i], friction_rows_[i]);
+}
+
+void MultiBodyContactSolver::convert_and_check(btPersistentManifold& manifold, const btContactSolverInfo& info) {
   const btMultiBodyLinkCollider* collider = link_collider(manifold.getBody0());
   if (!collider) collider = link_collider(manifold.getBody1());
   btMultiBody& body = *collider->m_multiBody;
@@ -290,19 +293,21 @@ void WarmStartedContactSolver::convert_and_check(btPersistentManifold& manifold,
   body.setCompanionId(companion);
 
   convert_manifold(manifold, info);
+  materialize_rows();
   std::vector<const btMultiBodySolverConstraint*> ours;
   for (int i = normals; i < m_multiBodyNormalContactConstraints.size(); ++i)
     ours.push_back(&m_multiBodyNormalContactConstraints[i]);
   for (int i = frictions; i < m_multiBodyFrictionContactConstraints.size(); ++i)
     ours.push_back(&m_multiBodyFrictionContactConstraints[i]);
   const auto record = [this](double difference, const char* what) {
-    if (difference > row_check_.worst || std::isnan(difference)) row_check_.worst = difference, row_check_.what = what;
+    if (difference > check_.worst_row || std::isnan(difference))
+      check_.worst_row = difference, check_.row_quantity = what;
   };
   if (ours.size() != reference.size()) record(HUGE_VAL, "number of rows");
   const int dofs = body.getNumDofs() + 6;
   for (size_t r = 0; r < std::min(ours.size(), reference.size()); ++r) {
     const btMultiBodySolverConstraint &a = *ours[r], &b = reference[r];
-    ++row_check_.rows;
+    ++check_.rows;
     // scalars relative to their magnitude, or to a floor far below what matters
     const auto relative = [](double x, double y, double floor) {
       return std::abs(x - y) / std::max(std::abs(y), floor);

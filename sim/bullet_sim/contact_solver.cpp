@@ -1,3 +1,4 @@
+// The solver's set-up and the warm start of the contacts (contact_solver.hpp).
 #include "contact_solver.hpp"
 
 #include <BulletCollision/NarrowPhaseCollision/btPersistentManifold.h>
@@ -8,13 +9,12 @@
 
 namespace mc {
 
-btScalar WarmStartedContactSolver::solveGroupCacheFriendlySetup(btCollisionObject** bodies, int num_bodies,
-                                                                btPersistentManifold** manifolds, int num_manifolds,
-                                                                btTypedConstraint** constraints, int num_constraints,
-                                                                const btContactSolverInfo& info,
-                                                                btIDebugDraw* debug_drawer) {
+btScalar MultiBodyContactSolver::solveGroupCacheFriendlySetup(btCollisionObject** bodies, int num_bodies,
+                                                              btPersistentManifold** manifolds, int num_manifolds,
+                                                              btTypedConstraint** constraints, int num_constraints,
+                                                              const btContactSolverInfo& info,
+                                                              btIDebugDraw* debug_drawer) {
   const bool warm = (info.m_solverMode & SOLVER_USE_WARMSTARTING) && info.m_warmstartingFactor > 0;
-  const btScalar factor = info.m_warmstartingFactor;
   previous_tangential_.clear();
   if (warm) {
     for (int m = 0; m < num_manifolds; ++m) {
@@ -27,8 +27,15 @@ btScalar WarmStartedContactSolver::solveGroupCacheFriendlySetup(btCollisionObjec
   }
   const btScalar result = btMultiBodyConstraintSolver::solveGroupCacheFriendlySetup(
       bodies, num_bodies, manifolds, num_manifolds, constraints, num_constraints, info, debug_drawer);
-  if (!warm) return result;
+  in_link_space_ = link_space_ && prepare_link_space(info);
+  if (!in_link_space_) materialize_rows();  // Bullet's sweeps use every row's Jacobian and M^-1 J^T
+  if (warm) warm_start(info);
+  if (in_link_space_) flush_link_impulses();
+  return result;
+}
 
+void MultiBodyContactSolver::warm_start(const btContactSolverInfo& info) {
+  const btScalar factor = info.m_warmstartingFactor;
   const bool normals_started = info.m_solverMode & SOLVER_USE_ARTICULATED_WARMSTARTING;
   const bool two_directions = info.m_solverMode & SOLVER_USE_2_FRICTION_DIRECTIONS;
   for (int i = 0; i < m_multiBodyNormalContactConstraints.size(); ++i) {
@@ -36,14 +43,14 @@ btScalar WarmStartedContactSolver::solveGroupCacheFriendlySetup(btCollisionObjec
     const auto* point = static_cast<const btManifoldPoint*>(normal.m_originalContactPoint);
     if (!point || point->m_appliedImpulse <= 0) continue;
     const btScalar normal_impulse = normals_started ? normal.m_appliedImpulse : factor * point->m_appliedImpulse;
-    if (!normals_started) apply(normal, normal_impulse);
+    if (!normals_started) apply(normal, normal_rows_[i], normal_impulse);
 
     const auto previous = std::find_if(previous_tangential_.begin(), previous_tangential_.end(),
                                        [point](const auto& entry) { return entry.first == point; });
     if (previous == previous_tangential_.end()) continue;
-    btMultiBodySolverConstraint* rows[2] = {
-        &m_multiBodyFrictionContactConstraints[normal.m_frictionIndex],
-        two_directions ? &m_multiBodyFrictionContactConstraints[normal.m_frictionIndex + 1] : nullptr};
+    const int f = normal.m_frictionIndex;
+    btMultiBodySolverConstraint* rows[2] = {&m_multiBodyFrictionContactConstraints[f],
+                                            two_directions ? &m_multiBodyFrictionContactConstraints[f + 1] : nullptr};
     const btVector3 directions[2] = {point->m_lateralFrictionDir1, point->m_lateralFrictionDir2};
     btScalar impulse[2] = {0, 0};
     for (int k = 0; k < 2; ++k)
@@ -52,13 +59,16 @@ btScalar WarmStartedContactSolver::solveGroupCacheFriendlySetup(btCollisionObjec
     const btScalar limit = rows[0]->m_friction * normal_impulse, magnitude = std::hypot(impulse[0], impulse[1]);
     const btScalar scale = magnitude > limit && magnitude > 0 ? limit / magnitude : btScalar(1);
     for (int k = 0; k < 2; ++k)
-      if (rows[k] && impulse[k] != 0) apply(*rows[k], scale * impulse[k]);
+      if (rows[k] && impulse[k] != 0) apply(*rows[k], friction_rows_[f + k], scale * impulse[k]);
   }
-  return result;
 }
 
-void WarmStartedContactSolver::apply(btMultiBodySolverConstraint& row, btScalar impulse) {
+void MultiBodyContactSolver::apply(btMultiBodySolverConstraint& row, const LinkRow& link_row, btScalar impulse) {
   row.m_appliedImpulse = impulse;
+  if (in_link_space_) {  // to the link's impulse, mapped to the velocities at once
+    for (int k = 0; k < 6; ++k) link_impulse_[6 * link_row.basis + k] += link_row.wrench[k] * impulse;
+    return;
+  }
   // Bullet 3.24 updates the bodies' velocities during the iterations
   // (DIRECTLY_UPDATE_VELOCITY_DURING_SOLVER_ITERATIONS): both the multibody's pending delta
   // and the solver's copy get the impulse, as in btMultiBodyConstraintSolver's own warm start.

@@ -46,7 +46,7 @@ struct SimWorld::Internals {
   btDefaultCollisionConfiguration collision_config;
   btCollisionDispatcher dispatcher{&collision_config};
   btDbvtBroadphase broadphase;
-  WarmStartedContactSolver solver;
+  MultiBodyContactSolver solver;
   btMultiBodyDynamicsWorld world{&dispatcher, &broadphase, &solver, &collision_config};
   std::vector<std::unique_ptr<btCollisionShape>> shapes;
   std::vector<std::unique_ptr<btMultiBodyLinkCollider>> colliders;
@@ -99,8 +99,8 @@ SimWorld::SimWorld(const Model& model, const Scene& scene, const SimConfig& conf
   info.m_globalCfm = 0;
   info.m_warmstartingFactor = config.contact_warm_start;
   info.m_sor = config.solver_sor;
-  in_->solver.set_link_basis_rows(config.link_basis_contact_rows);
-  in_->solver.set_check_rows(config.check_contact_rows);
+  in_->solver.set_link_space(config.link_space_contacts);
+  in_->solver.set_check(config.check_contact_solver);
   w.addMultiBody(&mb, kRobotGroup, kSceneGroup | (config.self_collision ? kRobotGroup : 0));
   add_colliders();
   add_scene();
@@ -200,8 +200,8 @@ void SimWorld::add_scene() {
   }
 }
 
-const ContactRowCheck& SimWorld::contact_row_check() const {
-  return in_->solver.row_check();
+const ContactSolverCheck& SimWorld::contact_check() const {
+  return in_->solver.check();
 }
 
 int SimWorld::solver_iterations_used() const {

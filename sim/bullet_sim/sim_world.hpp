@@ -12,7 +12,7 @@
 #include <vector>
 
 #include "bullet_model.hpp"
-#include "contact_row_check.hpp"
+#include "contact_solver_check.hpp"
 #include "scene.hpp"
 
 class btMultiBodyDynamicsWorld;
@@ -32,11 +32,13 @@ struct SimConfig {
   double solver_sor = 1.0;
   // Contacts start from this fraction of the previous step's impulses (contact_solver.hpp); 0: off.
   double contact_warm_start = 0.85;
-  // Contact rows built from each link's six spatial Jacobians (contact_solver.hpp: the same
-  // rows, a fifth of a standing robot's step less); false: by Bullet's own code, the reference.
-  bool link_basis_contact_rows = true;
-  bool check_contact_rows = false;  // tests: Bullet builds every row too (contact_row_check())
-  double robot_friction = 1.0;      // multiplies the scene's friction
+  // The robot's contacts built and solved in its contact links' spatial bases (contact_solver.hpp:
+  // the same rows and sweeps to rounding, faster); false: by Bullet's own code, the reference.
+  bool link_space_contacts = true;
+  // Tests: Bullet builds every contact row and runs every solve too, from the same state, and
+  // the results are compared (contact_check()); the robot on static terrain only.
+  bool check_contact_solver = false;
+  double robot_friction = 1.0;  // multiplies the scene's friction
   // Compliant robot contacts, per contact point (a sole has four): 3e6 N/m sinks 0.03 mm under
   // TORO standing, and the damping makes a point on a 9 kg share of the robot about critically
   // damped. Rigid contacts (stiffness 0) recover penetration through the velocity (no split
@@ -125,8 +127,8 @@ class SimWorld {
   // inertia of the part beyond it.
   Eigen::Matrix<double, 6, 1> sensor_wrench(int frame) const;
 
-  // With SimConfig::check_contact_rows: how far our contact rows were from Bullet's so far.
-  const ContactRowCheck& contact_row_check() const;
+  // With SimConfig::check_contact_solver: how far our contact rows and impulses were from Bullet's.
+  const ContactSolverCheck& contact_check() const;
 
   // The raw multibody, for tests.
   const BulletModel& bullet() const { return *bullet_; }

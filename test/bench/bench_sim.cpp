@@ -1,7 +1,7 @@
 // bullet_sim's physics: TORO standing in the paper's stairs scene at 1 kHz with contacts,
 // held by a joint PD plus libmc's quasi-static torques. Prints BENCH lines: real-time
 // factor, step time p50/p99, and the time to load the model and the scene; the same standing
-// with Bullet's own contact rows (contact_solver.hpp), and the ratio.
+// with Bullet's own contact solver (contact_solver.hpp), and the ratio.
 #include <algorithm>
 #include <chrono>
 #include <cstdio>
@@ -81,13 +81,13 @@ int main() {
   { mc::SimWorld loaded(model, scene, mc::SimConfig{}); }
   const double load_ms = std::chrono::duration<double, std::milli>(Clock::now() - t0).count();
 
-  // Ours, and the same with Bullet building every contact row itself (three articulated-body
-  // solves per contact point instead of six per link), run for run in turn: this VM's speed
-  // varies by tens of percent from one run to the next. Median of five runs, and the best.
+  // Ours, and the same with Bullet building and solving the contacts itself (the same rows and
+  // sweeps, contact_solver.hpp), run for run in turn: this VM's speed varies by tens of percent
+  // from one run to the next. Median of five runs, and the best.
   Standing ours(model, scene, mc::SimConfig{});
-  mc::SimConfig bullet_rows;
-  bullet_rows.link_basis_contact_rows = false;
-  Standing bullets(model, scene, bullet_rows);
+  mc::SimConfig bullet_solver;
+  bullet_solver.link_space_contacts = false;
+  Standing bullets(model, scene, bullet_solver);
   for (int run = 0; run < 5; ++run) {
     ours.run(10000);
     bullets.run(10000);
@@ -99,9 +99,9 @@ int main() {
   std::printf("BENCH sim_stairs_step_p99 %.2f us\n", ours.step_percentile(99));
   std::printf("BENCH sim_stairs_solver_iterations_mean %.1f 1\n", ours.mean_iterations());
   std::printf("BENCH sim_stairs_contacts %zu 1\n", ours.contacts());
-  std::printf("BENCH sim_stairs_realtime_factor_bullet_rows %.2f x\n", bullets.factor_median());
-  std::printf("BENCH sim_stairs_step_p50_bullet_rows %.2f us\n", bullets.step_percentile(50));
-  std::printf("BENCH sim_stairs_link_basis_rows_speedup %.2f x\n", ours.factor_median() / bullets.factor_median());
+  std::printf("BENCH sim_stairs_realtime_factor_bullet_solver %.2f x\n", bullets.factor_median());
+  std::printf("BENCH sim_stairs_step_p50_bullet_solver %.2f us\n", bullets.step_percentile(50));
+  std::printf("BENCH sim_stairs_link_space_contacts_speedup %.2f x\n", ours.factor_median() / bullets.factor_median());
   std::printf("BENCH sim_load_model_and_scene %.2f ms\n", load_ms);
   return 0;
 }

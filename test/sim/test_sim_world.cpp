@@ -296,39 +296,66 @@ TEST(SimWorld, WarmStartedContactsConvergeFasterToTheSameEquilibrium) {
   EXPECT_NEAR(a.contact_fz, b.contact_fz, 1e-3 * m.total_mass * 9.81);
 }
 
-// The contact rows built from each link's spatial basis (contact_rows.cpp) are Bullet's own
-// rows up to rounding, at every step of a robot dropped onto its soles (contacts made point by
-// point: one-point links solved directly, four-point soles from the basis), held by a joint PD,
-// then pushed sideways until its soles load their friction. (Trajectories cannot be compared
-// over seconds: a change of 1e-13 m in the initial height alone grows to 2 mm/s in 0.2 s in
-// Bullet's own solver, through its clamped, early-stopped Gauss-Seidel iterations.)
-TEST(SimWorld, LinkBasisContactRowsAreBulletsRows) {
+// The robot's contacts solved in the links' spatial bases (contact_solver.hpp) are Bullet's own
+// solver to rounding: at every step, Bullet builds the same contact rows and runs the same
+// sweeps from the same state (SimConfig::check_contact_solver), for a robot dropped onto its
+// soles, held by a joint PD, its hand on a rail, and pushed sideways, on a floor
+// where it sticks and on one where its soles slide (friction on its cone). Fixed sweeps: an
+// early stop lets rounding decide between k and k + 1 of them. (Whole trajectories cannot be
+// compared: a change of 1e-15 m in the drop height alone changes the velocities by 2 cm/s at
+// touch-down in Bullet's own solver, through which manifold points are made first.)
+ContactSolverCheck checked_drop_and_push(double friction, const Vec3& push) {
   const Model& m = toro();
   SimConfig config;
-  config.check_contact_rows = true;
-  ASSERT_TRUE(config.link_basis_contact_rows);
-  SimWorld sim(m, flat_ground(), config);
+  config.check_contact_solver = true;
+  config.solver_residual = 0;
+  config.solver_iterations = 30;
+  config.grasp_frames = {"l_grasp"};
+  Scene floor = flat_ground();
+  floor.shapes[0].friction = friction;
   Configuration c = standing(m, 0.15);
+  Data d(m);
+  forward_kinematics(m, d, c);
+  SceneShape rail;  // at the left hand: grasped while standing (a multibody constraint's rows)
+  rail.name = "handrail";
+  rail.type = SceneShape::Type::kCylinder;
+  rail.size = Vec3(0.02, 0.02, 1.0);
+  rail.pose.R = Eigen::AngleAxisd(M_PI / 2, Vec3::UnitY()).toRotationMatrix();
+  rail.pose.p = frame_pose(m, d, m.frame("l_grasp")).p;
+  rail.graspable = true;
+  floor.shapes.push_back(rail);
+  SimWorld sim(m, floor, config);
   c.base_position.z() += 0.01;
   sim.reset(c);
   Eigen::VectorXd kp(m.nq()), kd(m.nq());
   for (int j = 0; j < m.nq(); ++j) kp[j] = 8.0 * m.joints[j].effort_limit, kd[j] = 0.1 * m.joints[j].effort_limit;
-  size_t most_contacts = 0, fewest_contacts = 100;
-  for (int i = 0; i < 1000; ++i) {
-    if (i == 400) sim.push(0, Vec3(0, 150, 0), Vec3::Zero(), 0.3);
+  size_t most_contacts = 0;
+  for (int i = 0; i < 600; ++i) {
+    if (i == 100) {
+      EXPECT_EQ(sim.grasp("l_grasp", "handrail"), "");
+    }
+    if (i == 200) sim.push(0, push, Vec3::Zero(), 0.2);
+    if (i == 500) {
+      EXPECT_EQ(sim.release("l_grasp"), "");
+    }
     const SimState s = sim.state();
     sim.set_joint_torques(kp.cwiseProduct(c.q - s.config.q) - kd.cwiseProduct(s.nu.tail(m.nq())));
     sim.step();
-    const size_t n = sim.contacts().size();
-    most_contacts = std::max(most_contacts, n);
-    if (n > 0) fewest_contacts = std::min(fewest_contacts, n);
+    most_contacts = std::max(most_contacts, sim.contacts().size());
   }
-  EXPECT_GE(most_contacts, 8u);    // both soles on four points: the basis
-  EXPECT_LE(fewest_contacts, 2u);  // single points at touch-down: direct rows
-  const ContactRowCheck& check = sim.contact_row_check();
-  EXPECT_GT(check.rows, 1000 * 8 * 3 / 2);
-  // rounding: a row is a sum of six products instead of one pass
-  EXPECT_LT(check.worst, 1e-9) << check.what;
+  EXPECT_GE(most_contacts, 8u);  // both soles on four points
+  return sim.contact_check();
+}
+
+TEST(SimWorld, LinkSpaceContactsAreBulletsSolver) {
+  for (const double friction : {0.8, 0.1}) {
+    const ContactSolverCheck check = checked_drop_and_push(friction, Vec3(40, 150, 0));
+    EXPECT_GT(check.rows, 500 * 6 * 3) << "friction " << friction;
+    EXPECT_GT(check.solves, 500) << "friction " << friction;
+    // rounding: a row is a sum of six products instead of one pass; 30 sweeps
+    EXPECT_LT(check.worst_row, 1e-9) << check.row_quantity << ", friction " << friction;
+    EXPECT_LT(check.worst_impulse, 1e-9) << "friction " << friction;
+  }
 }
 
 TEST(SimWorld, RunsAreBitIdentical) {
