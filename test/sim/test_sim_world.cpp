@@ -46,8 +46,13 @@ double potential(const Model& m, const Configuration& c) {
   return -m.total_mass * m.gravity.dot(d.com);
 }
 
-// From three heights: the collapse after landing is chaotic (a change of 1e-7 m in the height
-// moves the worst impact from one foot to the other), so one drop says little.
+// A passive robot (no joint damping, no motors) dropped from three heights: the collapse after
+// landing is chaotic (1e-7 m of height moves the worst impact from one foot to the other), so
+// one drop says little. The simulator must not create energy (kinetic plus potential never
+// above the start: contacts only dissipate), must stop the fall within 5 mm of penetration,
+// and must bring the body to rest: after 5 s the base is still and the kinetic energy left is
+// below 1e-3 of the 500-700 J the fall released. (An undamped limb may keep swinging: in one
+// collapse a limb kept 0.08 J for seconds, which is physics, not a failure to come to rest.)
 TEST(SimWorld, PassiveRobotDroppedOnGroundComesToRest) {
   const Model& m = toro();
   for (const double height : {0.02, 0.05, 0.10}) {
@@ -55,15 +60,21 @@ TEST(SimWorld, PassiveRobotDroppedOnGroundComesToRest) {
     Configuration c = standing(m);
     c.base_position.z() += height;
     sim.reset(c);
-    double worst_penetration = 0;
+    const double start = potential(m, sim.state().config);
+    double worst_penetration = 0, most_energy = -HUGE_VAL;
     for (int i = 0; i < 5000; ++i) {
       sim.step();
       for (const auto& k : sim.contacts()) worst_penetration = std::max(worst_penetration, k.penetration);
       ASSERT_TRUE(sim.state().nu.allFinite()) << "exploded at step " << i << " from " << height << " m";
+      most_energy = std::max(most_energy, sim.kinetic_energy() + potential(m, sim.state().config));
     }
+    const double released = start - sim.kinetic_energy() - potential(m, sim.state().config);
+    EXPECT_LT(most_energy - start, 0.01) << "from " << height << " m";  // J
     EXPECT_LT(worst_penetration, 0.005) << "from " << height << " m";
-    EXPECT_LT(sim.kinetic_energy(), 0.01) << "still moving after 5 s, from " << height << " m";
-    EXPECT_GT(sim.state().config.base_position.z(), 0.05);  // on the ground, not through it
+    EXPECT_LT(sim.kinetic_energy(), 1e-3 * released) << "still moving after 5 s, from " << height << " m";
+    EXPECT_LT(sim.state().nu.head<3>().norm(), 0.01) << "from " << height << " m";      // m/s
+    EXPECT_LT(sim.state().nu.segment<3>(3).norm(), 0.01) << "from " << height << " m";  // rad/s
+    EXPECT_GT(sim.state().config.base_position.z(), 0.05);                              // on the ground, not through it
     EXPECT_LT(sim.state().config.base_position.z(), 1.1);
   }
 }
