@@ -7,7 +7,8 @@ state_rate: 1000          # [Hz] EST_ROBOT_STATE
 solver_iterations: 100   # at most
 solver_residual: 1.0e-6  # stop early once converged
 solver_sor: 1.0           # Gauss-Seidel over-relaxation (1.3 leaves a dropped robot jittering)
-contact: {stiffness: 3.0e6, damping: 1.0e4, erp: 0.6, friction_anchors: true, warm_start: 0.85}
+contact: {stiffness: 3.0e6, damping: 1.0e4, erp: 0.6, friction_anchors: true, warm_start: 0.85,
+          link_space: true}
 command_timeout: 0.05     # [s] without ROBOT_COMMAND: the safe behaviour below
 timeout_behaviour: damp   # or limp
 timeout_damping: 5.0      # [N m s/rad]

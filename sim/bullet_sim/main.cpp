@@ -34,6 +34,9 @@ mc::rt::ConfigSchema schema() {
   s.add("contact.damping", 1e4, "[N s/m] per contact point", 0.0);
   s.add("contact.erp", 0.6, "penetration recovery per step of rigid contacts (0.2 lets loaded soles creep)", 0.0, 1.0);
   s.add("contact.friction_anchors", true, "contacts stick where made until friction breaks");
+  s.add("contact.link_space", true,
+        "the robot's contacts solved in its contact links' spatial bases (the same solution, 1.5x faster); "
+        "false: Bullet's own solver");
   s.add("robot_friction", 1.0, "multiplies each scene shape's friction", 0.0);
   s.add("self_collision", false, "robot links collide with each other");
   s.add("fixed_base", false, "hold the base in place");
@@ -299,6 +302,7 @@ int run(Service& svc) {
   sc.contact_damping = cfg.get<double>("contact.damping");
   sc.contact_erp = cfg.get<double>("contact.erp");
   sc.friction_anchors = cfg.get<bool>("contact.friction_anchors");
+  sc.link_space_contacts = cfg.get<bool>("contact.link_space");
   sc.robot_friction = cfg.get<double>("robot_friction");
   sc.self_collision = cfg.get<bool>("self_collision");
   sc.fixed_base = cfg.get<bool>("fixed_base");
