@@ -18,6 +18,7 @@
 #include "mc/convert/plan.hpp"
 #include "mc/convert/scene.hpp"
 #include "mc/model/urdf_loader.hpp"
+#include "mc/robot_state_t.hpp"
 #include "mc/service_status_t.hpp"
 #include "mc/sim_command_t.hpp"
 #include "mc/whole_body_plan_t.hpp"
@@ -55,6 +56,7 @@ struct Client {
   std::vector<mc::service_status_t> statuses;
   mc::scene_t scene{};
   std::string urdf;
+  int states = 0;  // EST_ROBOT_STATE received
 
   explicit Client(const std::string& url) : lcm(url) {
     lcm.subscribeFunction<mc::whole_body_plan_t, Client*>(
@@ -72,6 +74,9 @@ struct Client {
     lcm.subscribeFunction<mc::scene_t, Client*>(
         mc::channels::SCENE,
         [](const lcm::ReceiveBuffer*, const std::string&, const mc::scene_t* s, Client* c) { c->scene = *s; }, this);
+    lcm.subscribeFunction<mc::robot_state_t, Client*>(
+        mc::channels::EST_ROBOT_STATE,
+        [](const lcm::ReceiveBuffer*, const std::string&, const mc::robot_state_t*, Client* c) { ++c->states; }, this);
     lcm.subscribeFunction<mc::robot_model_t, Client*>(
         mc::channels::ROBOT_MODEL,
         [](const lcm::ReceiveBuffer*, const std::string&, const mc::robot_model_t* m, Client* c) { c->urdf = m->urdf; },
@@ -82,7 +87,9 @@ struct Client {
     while (!pred() && Clock::now() < end) lcm.handleTimeout(10);
     return pred();
   }
-  // Up: the planner heard the model and the scene; a RESET makes the simulator publish its state.
+  // Up: the planner heard the model and the scene; a RESET makes the simulator publish its state
+  // (lockstep: only on a command), which the planner has once we have it and a little longer
+  // (one handleTimeout returns at the first message of any kind: it was no wait).
   bool ready() {
     const bool up = wait(
         [&] {
@@ -96,7 +103,8 @@ struct Client {
     reset.command = mc::sim_command_t::RESET;
     reset.base_pose.orientation[0] = 1;
     lcm.publish(mc::channels::SIM_COMMAND, &reset);
-    lcm.handleTimeout(300);
+    if (!wait([&] { return states > 0; }, 10)) return false;
+    wait([] { return false; }, 0.2);
     return true;
   }
   // Sends the request and waits for its answer; `seconds` receives the wall time it took.
