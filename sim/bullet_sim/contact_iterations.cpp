@@ -93,7 +93,10 @@ btScalar MultiBodyContactSolver::solveGroupCacheFriendlyIterations(btCollisionOb
     btMultiBodyConstraintSolver::solveGroupCacheFriendlyIterations(bodies, num_bodies, manifolds, num_manifolds,
                                                                    constraints, num_constraints, info, debug_drawer);
   };
-  if (!checking_ || !in_link_space_) {
+  // the check saves and restores the robot's state only: no rigid bodies or rows
+  const bool checkable = m_tmpSolverBodyPool.size() <= 1 && m_tmpSolverContactConstraintPool.size() == 0 &&
+                         m_tmpSolverNonContactConstraintPool.size() == 0;
+  if (!checking_ || !in_link_space_ || !checkable) {
     solve();
     return 0;
   }

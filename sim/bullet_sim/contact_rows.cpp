@@ -4,7 +4,8 @@
 // r = p - o, so the row's Jacobian is J(p, n) = sum_k w_k J_k with w = (r x n, n) and J_k the
 // link's Jacobian for the k-th unit spatial direction, and M^-1 J(p, n)^T = sum_k w_k M^-1 J_k^T.
 // The rest of a row (right-hand side, CFM, limits) is what Bullet 3.24's
-// btMultiBodyConstraintSolver gives a contact between a multibody link and a fixed body.
+// btMultiBodyConstraintSolver gives a contact between a multibody link and a fixed body, to
+// rounding (a few products are grouped differently).
 #include <BulletCollision/NarrowPhaseCollision/btPersistentManifold.h>
 #include <BulletDynamics/Dynamics/btRigidBody.h>
 #include <BulletDynamics/Featherstone/btMultiBody.h>
@@ -33,7 +34,8 @@ bool MultiBodyContactSolver::builds_rows_of(const btPersistentManifold& manifold
   if ((a != nullptr) == (b != nullptr)) return false;  // one multibody link against one body
   const btCollisionObject* other = a ? manifold.getBody1() : manifold.getBody0();
   // the other body must be Bullet's fixed body: static, not moving
-  if (btRigidBody::upcast(other) && (!other->isStaticObject() || other->isKinematicObject())) return false;
+  if (const btRigidBody* rigid = btRigidBody::upcast(other))
+    if (!rigid->isStaticObject() || rigid->isKinematicObject() || rigid->getInvMass() != 0) return false;
   if (manifold.getBody0()->hasAnisotropicFriction() || manifold.getBody1()->hasAnisotropicFriction()) return false;
   for (int i = 0; i < manifold.getNumContacts(); ++i) {
     const btManifoldPoint& p = manifold.getContactPoint(i);
@@ -308,7 +310,8 @@ void MultiBodyContactSolver::convert_and_check(btPersistentManifold& manifold, c
   for (size_t r = 0; r < std::min(ours.size(), reference.size()); ++r) {
     const btMultiBodySolverConstraint &a = *ours[r], &b = reference[r];
     ++check_.rows;
-    // scalars relative to their magnitude, or to a floor far below what matters
+    // scalars relative to their magnitude, or to a floor far below what matters; directions
+    // and moment arms (m) absolute
     const auto relative = [](double x, double y, double floor) {
       return std::abs(x - y) / std::max(std::abs(y), floor);
     };

@@ -14,7 +14,9 @@ btScalar MultiBodyContactSolver::solveGroupCacheFriendlySetup(btCollisionObject*
                                                               btTypedConstraint** constraints, int num_constraints,
                                                               const btContactSolverInfo& info,
                                                               btIDebugDraw* debug_drawer) {
-  const bool warm = (info.m_solverMode & SOLVER_USE_WARMSTARTING) && info.m_warmstartingFactor > 0;
+  // (with Bullet's articulated warm start, Bullet's alone)
+  const bool warm = (info.m_solverMode & SOLVER_USE_WARMSTARTING) && info.m_warmstartingFactor > 0 &&
+                    !(info.m_solverMode & SOLVER_USE_ARTICULATED_WARMSTARTING);
   previous_tangential_.clear();
   if (warm) {
     for (int m = 0; m < num_manifolds; ++m) {
@@ -36,14 +38,13 @@ btScalar MultiBodyContactSolver::solveGroupCacheFriendlySetup(btCollisionObject*
 
 void MultiBodyContactSolver::warm_start(const btContactSolverInfo& info) {
   const btScalar factor = info.m_warmstartingFactor;
-  const bool normals_started = info.m_solverMode & SOLVER_USE_ARTICULATED_WARMSTARTING;
   const bool two_directions = info.m_solverMode & SOLVER_USE_2_FRICTION_DIRECTIONS;
   for (int i = 0; i < m_multiBodyNormalContactConstraints.size(); ++i) {
     btMultiBodySolverConstraint& normal = m_multiBodyNormalContactConstraints[i];
     const auto* point = static_cast<const btManifoldPoint*>(normal.m_originalContactPoint);
     if (!point || point->m_appliedImpulse <= 0) continue;
-    const btScalar normal_impulse = normals_started ? normal.m_appliedImpulse : factor * point->m_appliedImpulse;
-    if (!normals_started) apply(normal, normal_rows_[i], normal_impulse);
+    const btScalar normal_impulse = factor * point->m_appliedImpulse;
+    apply(normal, normal_rows_[i], normal_impulse);
 
     const auto previous = std::find_if(previous_tangential_.begin(), previous_tangential_.end(),
                                        [point](const auto& entry) { return entry.first == point; });
@@ -70,17 +71,23 @@ void MultiBodyContactSolver::apply(btMultiBodySolverConstraint& row, const LinkR
     return;
   }
   // Bullet 3.24 updates the bodies' velocities during the iterations
-  // (DIRECTLY_UPDATE_VELOCITY_DURING_SOLVER_ITERATIONS): both the multibody's pending delta
-  // and the solver's copy get the impulse, as in btMultiBodyConstraintSolver's own warm start.
+  // (DIRECTLY_UPDATE_VELOCITY_DURING_SOLVER_ITERATIONS): a multibody's pending delta and the
+  // solver's copy get the impulse, a rigid body's solver body its share, as a sweep would.
   if (btMultiBody* body = row.m_multiBodyA) {
     btScalar* unit = &m_data.m_deltaVelocitiesUnitImpulse[row.m_jacAindex];
     body->applyDeltaVeeMultiDof2(unit, impulse);
     applyDeltaVee(unit, impulse, row.m_deltaVelAindex, body->getNumDofs() + 6);
+  } else if (row.m_solverBodyIdA >= 0) {
+    btSolverBody& rigid = m_tmpSolverBodyPool[row.m_solverBodyIdA];
+    rigid.internalApplyImpulse(row.m_contactNormal1 * rigid.internalGetInvMass(), row.m_angularComponentA, impulse);
   }
   if (btMultiBody* body = row.m_multiBodyB) {
     btScalar* unit = &m_data.m_deltaVelocitiesUnitImpulse[row.m_jacBindex];
     body->applyDeltaVeeMultiDof2(unit, impulse);
     applyDeltaVee(unit, impulse, row.m_deltaVelBindex, body->getNumDofs() + 6);
+  } else if (row.m_solverBodyIdB >= 0) {
+    btSolverBody& rigid = m_tmpSolverBodyPool[row.m_solverBodyIdB];
+    rigid.internalApplyImpulse(row.m_contactNormal2 * rigid.internalGetInvMass(), row.m_angularComponentB, impulse);
   }
 }
 

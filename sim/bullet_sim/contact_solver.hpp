@@ -1,5 +1,6 @@
 // Bullet's multibody constraint solver, with the robot's contacts warm-started and solved in
-// the contact links' spatial bases. Bullet 3.24's own code solves the same problem, slower.
+// the contact links' spatial bases. Bullet 3.24's own rows and sweeps give the same solution,
+// to rounding, slower.
 //
 // Warm start (contact_solver.cpp). Bullet 3.24 starts every multibody contact row from zero
 // impulse (its articulated warm start covers the normal rows only, and scales them by a ratio of
@@ -15,7 +16,7 @@
 // pass per row: three per contact point, twelve for a sole on four points. Every row on a link
 // is a wrench w on that link, so its Jacobian and M^-1 J^T are w-combinations of the link's six
 // spatial ones: six solves per link. The rows are Bullet's otherwise (the same right-hand sides,
-// limits, CFM and order).
+// limits, CFM and order, to rounding).
 //
 // Iterations (contact_iterations.cpp). Bullet's Gauss-Seidel sweep reads and updates the whole
 // generalized velocity change (6 + dofs numbers) three times per row. A contact row only sees
@@ -24,9 +25,13 @@
 // links' inverse inertia computed once, and maps the impulses back to dv once per sweep. The
 // same sweep as Bullet's, the same order and clamping (the friction cone), to rounding.
 //
-// Contacts with options we do not use (rolling, spinning or anisotropic friction,
-// friction-direction caching, articulated warm starting, a moving body on the other side, more
-// than one multibody) are left to Bullet's own code.
+// What we do not use is left to Bullet. A contact with rolling, spinning or anisotropic
+// friction, or against a moving body or another multibody (self-collision), gets Bullet's rows;
+// friction-direction caching or articulated warm starting (which then replaces ours) gets
+// Bullet's rows for all. Bullet's sweeps run, on our rows where there are, when any row is
+// Bullet's, the contacts are on more than one multibody, or friction is not Bullet's implicit
+// cone on two directions. Known limit of the warm start: a point Bullet replaces in its manifold
+// (a sliding point re-detected) keeps its old impulses with the new point's friction directions.
 #pragma once
 
 #include <BulletDynamics/Featherstone/btMultiBodyConstraintSolver.h>
@@ -41,10 +46,14 @@ namespace mc {
 
 class MultiBodyContactSolver : public btMultiBodyConstraintSolver {
  public:
-  // false: Bullet builds and solves every contact row itself (the reference of the tests).
+  // false: Bullet builds and sweeps every contact row itself (the reference of the tests; the
+  // warm start stays: btContactSolverInfo::m_warmstartingFactor 0 turns it off).
   void set_link_space(bool on) { link_space_ = on; }
-  // A check for tests: Bullet builds every row we build and runs every solve we run too, from
-  // the same state, and the results are compared (then ours are kept).
+  // A check for tests: Bullet builds every row we build, and runs every solve we sweep in the
+  // link space, from the same state; the results are compared (then ours are kept). The robot
+  // on static terrain only (checked: no rigid solver bodies or rows): only the robot's state is
+  // saved and restored, and the restore is exact to rounding, so a checked run is not
+  // bit-identical to an unchecked one.
   void set_check(bool on) { checking_ = on; }
   const ContactSolverCheck& check() const { return check_; }
 

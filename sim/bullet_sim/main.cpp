@@ -36,7 +36,7 @@ mc::rt::ConfigSchema schema() {
   s.add("contact.friction_anchors", true, "contacts stick where made until friction breaks");
   s.add("contact.link_space", true,
         "the robot's contacts solved in its contact links' spatial bases (the same solution, 1.5x faster); "
-        "false: Bullet's own solver");
+        "false: Bullet's own rows and sweeps");
   s.add("robot_friction", 1.0, "multiplies each scene shape's friction", 0.0);
   s.add("self_collision", false, "robot links collide with each other");
   s.add("fixed_base", false, "hold the base in place");

@@ -33,7 +33,8 @@ struct SimConfig {
   // Contacts start from this fraction of the previous step's impulses (contact_solver.hpp); 0: off.
   double contact_warm_start = 0.85;
   // The robot's contacts built and solved in its contact links' spatial bases (contact_solver.hpp:
-  // the same rows and sweeps to rounding, faster); false: by Bullet's own code, the reference.
+  // the same rows and sweeps to rounding, faster); false: Bullet's own rows and sweeps, the
+  // reference (warm-started all the same; contact_warm_start 0 for none).
   bool link_space_contacts = true;
   // Tests: Bullet builds every contact row and runs every solve too, from the same state, and
   // the results are compared (contact_check()); the robot on static terrain only.
