@@ -83,12 +83,12 @@ int main() {
 
   // Ours, and the same with Bullet building and solving the contacts itself (the same rows and
   // sweeps, contact_solver.hpp), run for run in turn: this VM's speed varies by tens of percent
-  // from one run to the next. Median of five runs, and the best.
+  // from one run to the next. Median of nine runs, and the best.
   Standing ours(model, scene, mc::SimConfig{});
   mc::SimConfig bullet_solver;
   bullet_solver.link_space_contacts = false;
   Standing bullets(model, scene, bullet_solver);
-  for (int run = 0; run < 5; ++run) {
+  for (int run = 0; run < 9; ++run) {
     ours.run(10000);
     bullets.run(10000);
   }
