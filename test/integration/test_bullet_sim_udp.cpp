@@ -1,5 +1,5 @@
 // bullet_sim as a process over UDP multicast, in lockstep: stepping, determinism across runs,
-// rejection of bad commands with reasons, the command timeout.
+// the state's noise model, rejection of bad commands with reasons, the command timeout.
 #include <gtest/gtest.h>
 #include <lcm/lcm-cpp.hpp>
 
@@ -21,13 +21,15 @@ namespace {
 
 using Clock = std::chrono::steady_clock;
 
-std::string write_config(const std::string& name, const std::string& scene, const std::string& mode = "lockstep") {
+std::string write_config(
+    const std::string& name, const std::string& scene, const std::string& mode = "lockstep",
+    const std::string& more = "noise: {seed: 3, base_position: 0.001, base_orientation: 0.001, base_drift: 0.001}\n") {
   const std::string path = "/tmp/mc_bullet_sim_" + name + "_" + std::to_string(getpid()) + ".yaml";
   std::ofstream(path) << "urdf: " << MC_CONFIG_DIR << "/robots/toro/toro.urdf\n"
                       << "scene: " << MC_CONFIG_DIR << "/scenes/" << scene << ".yaml\n"
                       << "mode: " << mode << "\nft_sensors: [l_ankle_ft, r_ankle_ft, l_wrist_ft, r_wrist_ft]\n"
                       << "imu_frame: pelvis\n"
-                      << "noise: {seed: 3, base_position: 0.001, base_orientation: 0.001, base_drift: 0.001}\n";
+                      << more;
   return path;
 }
 
@@ -113,6 +115,67 @@ TEST(BulletSimUdp, LockstepStepsPublishesStateAndScene) {
   EXPECT_EQ(client.last_state.imu.frame, "pelvis");
   EXPECT_GT(client.last_state.num_link_contacts, 0);  // standing on the ground
   EXPECT_EQ(sim.stop(), 0);
+}
+
+// The state's noise model has the configured statistics. The base is held fixed, so the
+// reported base position is the true one plus the noise (and the drift): from 1000 ticks the
+// sample standard deviation is within 15% of the configured one (its own relative error is
+// 1/sqrt(2 N) = 2.2%), the mean within 5 standard errors of the truth. Joint positions move by
+// ~1e-4 rad per tick under the timeout's damping, so their tick-to-tick differences have
+// sqrt(2) times the encoder noise. The drift is a random walk: its increments per tick have
+// base_drift * sqrt(dt).
+using States = std::vector<mc::robot_state_t>;
+
+States sample_states(const std::string& url, const std::string& name, const std::string& noise) {
+  Client client(url);
+  SimProcess sim(url, write_config(name, "flat", "lockstep", "fixed_base: true\nnoise: " + noise + "\n"));
+  States out;
+  EXPECT_TRUE(client.wait([&] { return !client.states.empty(); }));
+  client.step(1000);
+  EXPECT_TRUE(client.wait([&] { return client.last_state.utime == 1000000; })) << client.last_state.utime;
+  for (const auto& raw : client.states) {
+    mc::robot_state_t s;
+    s.decode(raw.data(), 0, static_cast<int>(raw.size()));
+    out.push_back(s);
+  }
+  EXPECT_EQ(sim.stop(), 0);
+  return out;
+}
+
+double sample_std(const std::vector<double>& x, double* mean = nullptr) {
+  double m = 0, v = 0;
+  for (double e : x) m += e;
+  m /= x.size();
+  for (double e : x) v += (e - m) * (e - m);
+  if (mean) *mean = m;
+  return std::sqrt(v / (x.size() - 1));
+}
+
+TEST(BulletSimUdp, StateNoiseAndDriftHaveTheConfiguredStatistics) {
+  const std::string url = "udpm://239.255.76.67:7765?ttl=0";
+  // consecutive ticks only (a datagram lost on the way would join two increments)
+  const auto increments = [](const States& sample, const std::function<double(const mc::robot_state_t&)>& f) {
+    std::vector<double> d;
+    for (size_t i = 1; i < sample.size(); ++i)
+      if (sample[i].utime - sample[i - 1].utime == 1000) d.push_back(f(sample[i]) - f(sample[i - 1]));
+    return d;
+  };
+  const States drifting = sample_states(url, "drift", "{seed: 5, base_drift: 0.01}");
+  ASSERT_GE(drifting.size(), 900u);
+  const auto base_y = [](const mc::robot_state_t& s) { return s.base_pose.position[1]; };
+  EXPECT_NEAR(sample_std(increments(drifting, base_y)), 0.01 * std::sqrt(0.001), 0.15 * 0.01 * std::sqrt(0.001));
+  // the held base position, up to the first tick's drift (3e-4 m)
+  const double truth = drifting.front().base_pose.position[0];
+
+  const States noisy = sample_states(url, "noise", "{seed: 5, base_position: 0.002, joint_position: 0.01}");
+  ASSERT_GE(noisy.size(), 900u);
+  std::vector<double> x;
+  for (const auto& s : noisy) x.push_back(s.base_pose.position[0]);
+  double mean = 0;
+  EXPECT_NEAR(sample_std(x, &mean), 0.002, 0.15 * 0.002);
+  EXPECT_NEAR(mean, truth, 5 * 0.002 / std::sqrt(double(x.size())) + 0.0015);  // zero-mean noise
+  const auto knee = [](const mc::robot_state_t& s) { return s.joint_position[3]; };
+  EXPECT_NEAR(sample_std(increments(noisy, knee)), std::sqrt(2.0) * 0.01, 0.15 * std::sqrt(2.0) * 0.01);
 }
 
 // The same commands give the same trajectory, to the bit, in two separate runs.
