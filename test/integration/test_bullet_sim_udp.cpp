@@ -3,6 +3,7 @@
 #include <gtest/gtest.h>
 #include <lcm/lcm-cpp.hpp>
 
+#include <array>
 #include <chrono>
 #include <cmath>
 #include <fstream>
@@ -123,7 +124,7 @@ TEST(BulletSimUdp, LockstepStepsPublishesStateAndScene) {
 // 1/sqrt(2 N) = 2.2%), the mean within 5 standard errors of the truth. Joint positions move by
 // ~1e-4 rad per tick under the timeout's damping, so their tick-to-tick differences have
 // sqrt(2) times the encoder noise. The drift is a random walk: its increments per tick have
-// base_drift * sqrt(dt).
+// base_drift * sqrt(dt). The IMU on the held pelvis reads no rotation and g upwards.
 using States = std::vector<mc::robot_state_t>;
 
 States sample_states(const std::string& url, const std::string& name, const std::string& noise) {
@@ -151,7 +152,7 @@ double sample_std(const std::vector<double>& x, double* mean = nullptr) {
   return std::sqrt(v / (x.size() - 1));
 }
 
-TEST(BulletSimUdp, StateNoiseAndDriftHaveTheConfiguredStatistics) {
+TEST(BulletSimUdp, StateNoiseAndDriftHaveTheConfiguredStatisticsAndTheImuReadsRest) {
   const std::string url = "udpm://239.255.76.67:7765?ttl=0";
   // consecutive ticks only (a datagram lost on the way would join two increments)
   const auto increments = [](const States& sample, const std::function<double(const mc::robot_state_t&)>& f) {
@@ -164,6 +165,22 @@ TEST(BulletSimUdp, StateNoiseAndDriftHaveTheConfiguredStatistics) {
   ASSERT_GE(drifting.size(), 900u);
   const auto base_y = [](const mc::robot_state_t& s) { return s.base_pose.position[1]; };
   EXPECT_NEAR(sample_std(increments(drifting, base_y)), 0.01 * std::sqrt(0.001), 0.15 * 0.01 * std::sqrt(0.001));
+  // the IMU on the held pelvis (no IMU noise configured): no rotation, and the specific force
+  // of standing still, g upwards, in its own frame
+  const mc::imu_t& imu = drifting.back().imu;
+  // (0, 0, 9.81) rotated by the inverse of the unit quaternion (w, u): v + 2 w (v x u) + 2 u x (u x v)
+  const double w = imu.orientation[0], u[3] = {imu.orientation[1], imu.orientation[2], imu.orientation[3]};
+  const auto cross = [](const double* a, const double* b) {
+    return std::array<double, 3>{a[1] * b[2] - a[2] * b[1], a[2] * b[0] - a[0] * b[2], a[0] * b[1] - a[1] * b[0]};
+  };
+  const double g[3] = {0, 0, 9.81};
+  const std::array<double, 3> gu = cross(g, u), ug = cross(u, g), uug = cross(u, ug.data());
+  double up[3];
+  for (int k = 0; k < 3; ++k) up[k] = g[k] + 2 * w * gu[k] + 2 * uug[k];
+  for (int k = 0; k < 3; ++k) {
+    EXPECT_NEAR(imu.angular_velocity[k], 0, 1e-9);
+    EXPECT_NEAR(imu.linear_acceleration[k], up[k], 1e-6);
+  }
   // the held base position, up to the first tick's drift (3e-4 m)
   const double truth = drifting.front().base_pose.position[0];
 
