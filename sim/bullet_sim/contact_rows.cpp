@@ -26,6 +26,11 @@ const btMultiBodyLinkCollider* link_collider(const btCollisionObject* object) {
   return btMultiBodyLinkCollider::upcast(object);
 }
 
+// Where Bullet takes a link's moments about: its frame's origin (the base's for link -1).
+const btVector3& link_origin(const btMultiBody& body, int link) {
+  return link < 0 ? body.getBasePos() : body.getLink(link).m_cachedWorldTransform.getOrigin();
+}
+
 }  // namespace
 
 bool MultiBodyContactSolver::builds_rows_of(const btPersistentManifold& manifold) const {
@@ -60,9 +65,10 @@ void MultiBodyContactSolver::convertContacts(btPersistentManifold** manifolds, i
   // In the manifolds' order, as Bullet does (the Gauss-Seidel sweeps follow the rows' order).
   for (int m = 0; m < num_manifolds; ++m) {
     btPersistentManifold* manifold = manifolds[m];
-    if (builds_rows_of(*manifold) && checking_)
+    const bool ours = builds_rows_of(*manifold);
+    if (ours && checking_)
       convert_and_check(*manifold, info);
-    else if (builds_rows_of(*manifold))
+    else if (ours)
       convert_manifold(*manifold, info);
     else if (link_collider(manifold->getBody0()) || link_collider(manifold->getBody1()))
       convertMultiBodyContact(manifold, info);
@@ -155,9 +161,8 @@ void MultiBodyContactSolver::setup_row(btMultiBodySolverConstraint& row, LinkRow
       moment = (at - m_tmpSolverBodyPool[solver_body].getWorldTransform().getOrigin()).cross(n);
       return;
     }
-    const btVector3& origin = link < 0 ? body->getBasePos() : body->getLink(link).m_cachedWorldTransform.getOrigin();
-    moment = (at - origin).cross(n);
     describe_row(*body, link, at, n, link_row, velocity_index);
+    moment = btVector3(link_row.wrench[0], link_row.wrench[1], link_row.wrench[2]);  // about the link's origin
     jacobian_index = -1;  // materialize_row() fills it when Bullet's code needs it
     // Bullet's J M^-1 J^T and J v, from the link's: w^T (J_l M^-1 J_l^T) w and w . (J_l v)
     const LinkBasis& basis = bases_[link_row.basis];
@@ -210,7 +215,7 @@ int MultiBodyContactSolver::basis_of(btMultiBody& body, int link) {
   const int dofs = body.getNumDofs() + 6;
   LinkBasis basis{&body, link, basis_data_.size(), {}, {}};
   basis_data_.resize(basis.offset + 12 * dofs);
-  const btVector3& origin = link < 0 ? body.getBasePos() : body.getLink(link).m_cachedWorldTransform.getOrigin();
+  const btVector3& origin = link_origin(body, link);
   for (int k = 0; k < 6; ++k) {
     btVector3 angular(0, 0, 0), linear(0, 0, 0);
     (k < 3 ? angular : linear)[k % 3] = 1;
@@ -239,7 +244,7 @@ void MultiBodyContactSolver::describe_row(btMultiBody& body, int link, const btV
     m_data.m_deltaVelocities.resize(velocity_index + dofs);
   }
   link_row.basis = basis_of(body, link);
-  const btVector3& origin = link < 0 ? body.getBasePos() : body.getLink(link).m_cachedWorldTransform.getOrigin();
+  const btVector3& origin = link_origin(body, link);
   const btVector3 moment = (point - origin).cross(direction);
   for (int k = 0; k < 3; ++k) link_row.wrench[k] = moment[k], link_row.wrench[3 + k] = direction[k];
 }
