@@ -132,8 +132,10 @@ States sample_states(const std::string& url, const std::string& name, const std:
   SimProcess sim(url, write_config(name, "flat", "lockstep", "fixed_base: true\nnoise: " + noise + "\n"));
   States out;
   EXPECT_TRUE(client.wait([&] { return !client.states.empty(); }));
-  client.step(1000);
-  EXPECT_TRUE(client.wait([&] { return client.last_state.utime == 1000000; })) << client.last_state.utime;
+  for (int tick = 5; tick <= 1000; tick += 5) {  // a few ticks at a time: a burst of 1000 states overflows the socket
+    client.step(5);
+    EXPECT_TRUE(client.wait([&] { return client.last_state.utime == tick * 1000; })) << client.last_state.utime;
+  }
   for (const auto& raw : client.states) {
     mc::robot_state_t s;
     s.decode(raw.data(), 0, static_cast<int>(raw.size()));
