@@ -266,10 +266,14 @@ TEST(BulletSimUdp, RealTimeModeFollowsTheWallClockAndPauses) {
   ASSERT_TRUE(client.wait([&] { return client.last_state.utime > 100000; }));
   const auto t0 = Clock::now();
   const int64_t u0 = client.last_state.utime;
-  client.wait([] { return false; }, 1.0);
+  const int scenes0 = client.scenes;
+  client.wait([] { return false; }, 2.5);
   const double wall = std::chrono::duration<double>(Clock::now() - t0).count();
   const double simulated = (client.last_state.utime - u0) * 1e-6;
   EXPECT_NEAR(simulated / wall, 1.0, 0.1) << simulated << " s simulated in " << wall << " s";
+  // SCENE at 1 Hz: two or three of them in 2.5 s
+  EXPECT_GE(client.scenes - scenes0, 2);
+  EXPECT_LE(client.scenes - scenes0, 3);
   mc::sim_command_t pause{};
   pause.command = mc::sim_command_t::PAUSE;
   pause.base_pose.orientation[0] = 1;
