@@ -43,6 +43,8 @@ mc_script_test(tools.process_manager integration/process_manager.sh TIMEOUT 120 
 mc_script_test(tools.cli_and_service_errors integration/cli_errors.sh TIMEOUT 60)
 mc_script_test(tools.spy_starts_with_types integration/spy.sh TIMEOUT 60)
 mc_script_test(style.clang_format integration/style.sh TIMEOUT 60)
+add_test(NAME tools.bench_parser COMMAND python3 ${CMAKE_CURRENT_SOURCE_DIR}/scripts/test_bench_parser.py)
+set_tests_properties(tools.bench_parser PROPERTIES ENVIRONMENT "MC_ROOT=${PROJECT_SOURCE_DIR}" TIMEOUT 60)
 
 # libmc
 add_executable(test_libmc_model libmc/test_kinematics.cpp libmc/test_urdf_errors.cpp libmc/test_force_distribution.cpp
@@ -103,7 +105,7 @@ target_compile_definitions(test_libmc_collision PRIVATE MC_CONFIG_DIR="${MC_CONF
 gtest_discover_tests(test_libmc_collision DISCOVERY_MODE PRE_TEST)
 
 add_executable(test_libmc_cbirrt libmc/test_cbirrt.cpp)
-target_link_libraries(test_libmc_cbirrt PRIVATE mc_cbirrt mc_stance mc_sim GTest::gtest_main)
+target_link_libraries(test_libmc_cbirrt PRIVATE mc_plan mc_cbirrt mc_stance mc_sim GTest::gtest_main)
 target_include_directories(test_libmc_cbirrt PRIVATE libmc support)
 target_compile_definitions(test_libmc_cbirrt PRIVATE MC_CONFIG_DIR="${MC_CONFIG_DIR}")
 gtest_discover_tests(test_libmc_cbirrt DISCOVERY_MODE PRE_TEST)

@@ -46,12 +46,41 @@ def add_speedups(results, start):
             results.append((f"{ours}_speedup_vs_{lib}", value / times[ours][0], "x"))
 
 
+# `BENCH <name> <value> <unit>`: a name of letters, digits and underscores, a finite number, a unit
+# without spaces (N_s, %, x, 1, ms, ...).
+BENCH_LINE = re.compile(r"^BENCH ([A-Za-z0-9_]+) (\S+) (\S+)$")
+
+
+class BenchLineError(ValueError):
+    pass
+
+
+def parse_bench_line(line):
+    """(name, value, unit) of a BENCH line, None for any other line; BenchLineError, quoting the
+    line, for a line that starts with BENCH but is not of the form."""
+    text = line.rstrip("\n")
+    if not text.startswith("BENCH"):
+        return None
+    m = BENCH_LINE.match(text)
+    if not m:
+        raise BenchLineError(f"not of the form 'BENCH <name> <value> <unit>': {text!r}")
+    try:
+        value = float(m.group(2))
+    except ValueError:
+        raise BenchLineError(f"the value is not a number: {text!r}") from None
+    if value != value or value in (float("inf"), float("-inf")):
+        raise BenchLineError(f"the value is not finite: {text!r}")
+    return m.group(1), value, m.group(3)
+
+
 def lines(command, results):
-    proc = subprocess.run(command, shell=True, check=True, stdout=subprocess.PIPE, text=True)
+    proc = subprocess.run(command, shell=True, stdout=subprocess.PIPE, text=True)
     for line in proc.stdout.splitlines():
-        m = re.match(r"^BENCH (\S+) (\S+) (\S+)$", line.strip())
-        if m:
-            results.append((m.group(1), float(m.group(2)), m.group(3)))
+        parsed = parse_bench_line(line)
+        if parsed:
+            results.append(parsed)
+    if proc.returncode != 0:
+        sys.exit(f"mc: benchmark command failed with exit code {proc.returncode}: {command}")
 
 
 def main():
@@ -69,7 +98,10 @@ def main():
             gbench(shlex.split(command)[0], results)
             add_speedups(results, start)
         else:
-            lines(command, results)
+            try:
+                lines(command, results)
+            except BenchLineError as e:
+                sys.exit(f"mc: bench: {e} (from {command})")
         for name, value, unit in results[start:]:
             print(f"BENCH {name} {value:.6g} {unit}", flush=True)
     with open(os.path.join(build, "bench", "results.json"), "w") as f:

@@ -33,7 +33,7 @@ target_compile_definitions(bench_stance PRIVATE MC_CONFIG_DIR="${MC_CONFIG_DIR}"
 mc_benchmark(lines $<TARGET_FILE:bench_stance>)
 
 add_executable(bench_cbirrt bench_cbirrt.cpp)
-target_link_libraries(bench_cbirrt PRIVATE mc_cbirrt mc_stance mc_sim)
+target_link_libraries(bench_cbirrt PRIVATE mc_plan mc_cbirrt mc_stance mc_sim)
 target_include_directories(bench_cbirrt PRIVATE ${PROJECT_SOURCE_DIR}/test/support ${PROJECT_SOURCE_DIR}/test/libmc)
 target_compile_definitions(bench_cbirrt PRIVATE MC_CONFIG_DIR="${MC_CONFIG_DIR}")
 mc_benchmark(lines $<TARGET_FILE:bench_cbirrt>)

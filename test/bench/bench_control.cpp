@@ -70,7 +70,7 @@ int main() {
   std::fflush(stdout);
   const double duration = 0.1;
   const double f2 = largest_push([&](double f) { return survives_double_support(f, duration); });
-  std::printf("BENCH control_push_impulse_double_support_forward %.1f N s\n", f2 * duration);
+  std::printf("BENCH control_push_impulse_double_support_forward %.1f N_s\n", f2 * duration);
   std::fflush(stdout);
   mc::testing::ClosedLoop stairs("stairs_paper");
   const mc::ContactSet feet = stairs.current_feet();
@@ -82,6 +82,6 @@ int main() {
     return 1;
   }
   const double f3 = largest_push([&](double f) { return survives_three_contact(plan, f, duration); });
-  std::printf("BENCH control_push_impulse_three_contact_stairs_forward %.1f N s\n", f3 * duration);
+  std::printf("BENCH control_push_impulse_three_contact_stairs_forward %.1f N_s\n", f3 * duration);
   return 0;
 }

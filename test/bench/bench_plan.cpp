@@ -16,27 +16,6 @@ std::vector<mc::Obstacle> obstacles(const std::string& scene) {
   return mc::testing::scene_obstacles(mc::load_scene(std::string(MC_CONFIG_DIR) + "/scenes/" + scene + ".yaml"));
 }
 
-// Feet side by side on each tread; hand candidates along the rail.
-mc::ContactSequence stairs_sequence(double first_x, double depth, double riser, int steps, double rail_y,
-                                    double rail_z0, double rail_slope, const std::vector<double>& grasp_x) {
-  using mc::testing::foot_contact;
-  const mc::ContactSet initial = {foot_contact("l_sole", "L1", mc::Vec3(0.03, 0.095, 0)),
-                                  foot_contact("r_sole", "R1", mc::Vec3(0.03, -0.095, 0))};
-  std::vector<mc::Contact> footsteps;
-  for (int i = 1; i <= steps; ++i) {
-    const double x = first_x + depth * (i - 1), z = riser * i;
-    footsteps.push_back(foot_contact("l_sole", "L" + std::to_string(i + 1), mc::Vec3(x, 0.095, z)));
-    footsteps.push_back(foot_contact("r_sole", "R" + std::to_string(i + 1), mc::Vec3(x, -0.095, z)));
-  }
-  std::vector<mc::Contact> hands;
-  for (size_t k = 0; k < grasp_x.size(); ++k) {
-    mc::Contact h = mc::testing::rail_contact("H" + std::to_string(k + 1), grasp_x[k]);
-    h.pose.p = mc::Vec3(grasp_x[k], rail_y, rail_z0 + rail_slope * grasp_x[k]);
-    hands.push_back(h);
-  }
-  return mc::build_contact_sequence(initial, footsteps, hands);
-}
-
 void run(const char* name, const std::string& scene, const mc::ContactSequence& seq, int seeds) {
   const mc::Model& m = mc::testing::toro();
   mc::CollisionChecker checker(m, obstacles(scene), mc::Configuration::neutral(m));
@@ -94,12 +73,10 @@ void run(const char* name, const std::string& scene, const mc::ContactSequence& 
 
 int main() {
   const int seeds = std::getenv("MC_BENCH_RUNS") ? std::atoi(std::getenv("MC_BENCH_RUNS")) : 20;
-  // config/scenes/stairs_paper.yaml: 0.22 m treads from x = 0.25, 0.05 m risers, rail at y 0.75, z 1.2
-  run("stairs_paper_handrail", "stairs_paper", stairs_sequence(0.36, 0.22, 0.05, 3, 0.75, 1.2, 0.0, {0.20, 0.64, 1.08}),
-      seeds);
+  run("stairs_paper_handrail", "stairs_paper", mc::testing::paper_stairs_sequence(), seeds);
   // config/scenes/stairs_building.yaml: 0.28 m treads from x = 0.25, 0.15 m risers, rail 0.9 m
   // above the noses at y 0.55, rising 0.15 / 0.28
   run("stairs_building_handrail", "stairs_building",
-      stairs_sequence(0.39, 0.28, 0.15, 3, 0.55, 0.9, 0.15 / 0.28, {0.20, 0.60, 1.00}), seeds);
+      mc::testing::stairs_sequence(0.39, 0.28, 0.15, 3, 0.55, 0.9, 0.15 / 0.28, {0.20, 0.60, 1.00}), seeds);
   return 0;
 }

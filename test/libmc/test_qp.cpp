@@ -181,6 +181,55 @@ TEST(Qp, BadHessianAndBadInput) {
   EXPECT_NE(s.message().find("not finite"), std::string::npos);
 }
 
+// Three consistent equalities in two variables: x0 = 1, x1 = 2, x0 + x1 = 3 has one point.
+TEST(Qp, MoreConsistentEqualitiesThanVariables) {
+  qp::Solver s;
+  MatrixXd E(3, 2);
+  E << 1, 0, 0, 1, 1, 1;
+  VectorXd e(3);
+  e << 1, 2, 3;
+  const MatrixXd none(0, 2);
+  const VectorXd empty(0);
+  ASSERT_EQ(s.solve(MatrixXd::Identity(2, 2), VectorXd::Zero(2), E, e, none, empty), qp::Status::kOptimal)
+      << s.message();
+  EXPECT_LT((s.x() - Eigen::Vector2d(1, 2)).norm(), 1e-14);
+  // ... and with the third contradicting the others by 1e-3: infeasible
+  e[2] = 3.001;
+  EXPECT_EQ(s.solve(MatrixXd::Identity(2, 2), VectorXd::Zero(2), E, e, none, empty), qp::Status::kInfeasible);
+}
+
+// Only a symmetric H is a QP's Hessian: an upper triangle passed for the whole matrix is refused.
+TEST(Qp, NonSymmetricHessianIsRefused) {
+  qp::Solver s;
+  MatrixXd H(2, 2);
+  H << 2, 5, 0, 2;
+  const MatrixXd none(0, 2);
+  const VectorXd empty(0);
+  EXPECT_EQ(s.solve(H, VectorXd::Ones(2), none, empty, none, empty), qp::Status::kInvalidInput);
+  EXPECT_NE(s.message().find("not symmetric"), std::string::npos) << s.message();
+  H(1, 0) = 5 * (1 + 1e-15);  // symmetric to rounding: accepted
+  EXPECT_EQ(s.solve(H + MatrixXd::Identity(2, 2) * 4, VectorXd::Ones(2), none, empty, none, empty),
+            qp::Status::kOptimal);
+}
+
+// Scaling a constraint row (a, b) by any factor describes the same set: the answer must not
+// change. Rows scaled by 1e-8 were once held to an absolute tolerance (off by 3.5e-3).
+TEST(Qp, ToleranceIsRelativeToEachRowsScale) {
+  std::mt19937_64 rng(21);
+  qp::Solver s;
+  for (int trial = 0; trial < 50; ++trial) {
+    Problem p = random_problem(rng, 8, 2, 16);
+    ASSERT_EQ(s.solve(p.H, p.g, p.A_eq, p.b_eq, p.A_in, p.b_in), qp::Status::kOptimal);
+    const VectorXd x = s.x();
+    for (double factor : {1e-8, 1e-4, 1e4, 1e8}) {
+      const MatrixXd A_eq = p.A_eq * factor, A_in = p.A_in * factor;
+      const VectorXd b_eq = p.b_eq * factor, b_in = p.b_in * factor;
+      ASSERT_EQ(s.solve(p.H, p.g, A_eq, b_eq, A_in, b_in), qp::Status::kOptimal) << trial << " x" << factor;
+      EXPECT_LT((s.x() - x).norm(), 1e-7 * (1 + x.norm())) << trial << " rows x" << factor;
+    }
+  }
+}
+
 TEST(Qp, IterationLimit) {
   std::mt19937_64 rng(5);
   const Problem p = random_problem(rng, 30, 0, 60);

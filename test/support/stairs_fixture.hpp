@@ -1,12 +1,12 @@
 // The paper's stairs for tests and benchmarks: obstacles from config/scenes/stairs_paper.yaml,
-// TORO's crouched start, and the CoM shift over the right foot with the hand on the rail
-// ([L1, R1, H1] towards [R1, H1]) used to reproduce Fig. 5.
+// TORO's crouched start and stance options, and the Fig. 8 contact sequence of a staircase.
 #pragma once
 
 #include <stdexcept>
 
 #include "mc/collision/collision_checker.hpp"
 #include "mc/model/kinematics.hpp"
+#include "mc/plan/contact_sequence.hpp"
 #include "mc/stance/hierarchical_ik.hpp"
 #include "scene.hpp"
 #include "scene_obstacles.hpp"
@@ -52,25 +52,30 @@ inline StanceOptions toro_stance_options() {
   return o;
 }
 
-struct ComShiftTransition {
-  std::vector<Contact> contacts;  // [R1 (anchor), L1, H1]
-  Eigen::VectorXd q_start, q_goal;
-};
+// Feet side by side on each tread (the first placements at x = 0.03, y = +-0.095), hand holds at
+// grasp_x along a rail at (rail_y, rail_z0 + rail_slope x): the sequence of Fig. 8.
+inline ContactSequence stairs_sequence(double first_x, double depth, double riser, int steps, double rail_y,
+                                       double rail_z0, double rail_slope, const std::vector<double>& grasp_x) {
+  const ContactSet initial = {foot_contact("l_sole", "L1", Vec3(0.03, 0.095, 0)),
+                              foot_contact("r_sole", "R1", Vec3(0.03, -0.095, 0))};
+  std::vector<Contact> footsteps;
+  for (int i = 1; i <= steps; ++i) {
+    const double x = first_x + depth * (i - 1), z = riser * i;
+    footsteps.push_back(foot_contact("l_sole", "L" + std::to_string(i + 1), Vec3(x, 0.095, z)));
+    footsteps.push_back(foot_contact("r_sole", "R" + std::to_string(i + 1), Vec3(x, -0.095, z)));
+  }
+  std::vector<Contact> hands;
+  for (size_t k = 0; k < grasp_x.size(); ++k) {
+    Contact h = rail_contact("H" + std::to_string(k + 1), grasp_x[k]);
+    h.pose.p = Vec3(grasp_x[k], rail_y, rail_z0 + rail_slope * grasp_x[k]);
+    hands.push_back(h);
+  }
+  return build_contact_sequence(initial, footsteps, hands);
+}
 
-inline ComShiftTransition com_shift_transition(const Model& m, CollisionChecker& checker) {
-  ComShiftTransition t;
-  const Contact r1 = foot_contact("r_sole", "R1", Vec3(0.03, -0.095, 0));
-  const Contact l1 = foot_contact("l_sole", "L1", Vec3(0.03, 0.095, 0));
-  const Contact h1 = rail_contact("H1", 0.2);
-  t.contacts = {r1, l1, h1};
-  StanceSolver solver(m, toro_stance_options());
-  solver.set_collision_checker(&checker);
-  const StanceResult a = solver.solve(t.contacts, crouched_start(m));
-  const std::vector<Contact> support = {r1, h1};  // the next set must hold it
-  const StanceResult b = solver.solve(t.contacts, a.y, &a.y, &support);
-  if (!a.ok() || !b.ok()) throw std::runtime_error("transition stances: " + a.message + " " + b.message);
-  t.q_start = a.y.q, t.q_goal = b.y.q;
-  return t;
+// config/scenes/stairs_paper.yaml: 0.22 m treads from x = 0.25, 0.05 m risers, rail at y 0.75, z 1.2
+inline ContactSequence paper_stairs_sequence() {
+  return stairs_sequence(0.36, 0.22, 0.05, 3, 0.75, 1.2, 0.0, {0.20, 0.64, 1.08});
 }
 
 }  // namespace mc::testing

@@ -12,7 +12,9 @@
 #include <ompl/geometric/planners/rrt/RRTConnect.h>
 #include <ompl/util/Console.h>
 
+#include <algorithm>
 #include <chrono>
+#include <cmath>
 #include <random>
 
 namespace mc {
@@ -43,7 +45,12 @@ class CBiRRTJmulti : public ob::Planner {
  public:
   CBiRRTJmulti(const ob::SpaceInformationPtr& si, ClosedChain& chain, ChainValidity& validity,
                const CbirrtOptions& options)
-      : ob::Planner(si, "CBiRRT_Jmulti"), chain_(chain), validity_(validity), options_(options), rng_(options.seed) {
+      : ob::Planner(si, "CBiRRT_Jmulti"),
+        chain_(chain),
+        validity_(validity),
+        options_(options),
+        rng_(options.seed),
+        e_(chain.codimension()) {
     specs_.recognizedGoal = ob::GOAL_STATE;
     specs_.directed = false;
   }
@@ -60,11 +67,18 @@ class CBiRRTJmulti : public ob::Planner {
       t->reset(new ompl::NearestNeighborsGNATNoThreadSafety<Motion*>());
       (*t)->setDistanceFunction([](const Motion* a, const Motion* b) { return (a->q - b->q).norm(); });
     }
-    add(start_, read(pdef_->getStartState(0)), nullptr);
-    add(goal_, read(goal->getState()), nullptr);
+    add(start_, read(pdef_->getStartState(0)), nullptr, {});
+    add(goal_, read(goal->getState()), nullptr, {});
     auto* bounds = &si_->getStateSpace()->as<ob::RealVectorStateSpace>()->getBounds();
     Tree* a = &start_;
     Tree* b = &goal_;
+    std::vector<Eigen::VectorXd> bridge;
+    // the endpoints may already be within one step: their edge is then the whole path
+    if (Motion* s0 = motions_[0].get(), *g0 = motions_[1].get();
+        (s0->q - g0->q).norm() <= options_.step && check_edge(s0->q, g0->q, bridge)) {
+      join(s0, g0, bridge);
+      return ob::PlannerStatus::EXACT_SOLUTION;
+    }
     while (!ptc) {
       Eigen::VectorXd q_rand(n);
       for (int j = 0; j < n; ++j)
@@ -72,13 +86,14 @@ class CBiRRTJmulti : public ob::Planner {
       Motion* reached_a = extend(*a, q_rand, ptc);
       if (reached_a) {
         Motion* reached_b = extend(*b, reached_a->q, ptc);
+        // the connecting edge is checked like every other edge
         if (reached_b && (reached_b->q - reached_a->q).norm() <= options_.step) {
           Motion* from_start = a == &start_ ? reached_a : reached_b;
           Motion* from_goal = a == &start_ ? reached_b : reached_a;
-          path.clear();
-          for (Motion* m = from_start; m; m = m->parent) path.insert(path.begin(), m->q);
-          for (Motion* m = from_goal; m; m = m->parent) path.push_back(m->q);
-          return ob::PlannerStatus::EXACT_SOLUTION;
+          if (check_edge(from_start->q, from_goal->q, bridge)) {
+            join(from_start, from_goal, bridge);
+            return ob::PlannerStatus::EXACT_SOLUTION;
+          }
         }
       }
       std::swap(a, b);
@@ -95,9 +110,11 @@ class CBiRRTJmulti : public ob::Planner {
 
   int nodes() const { return static_cast<int>(motions_.size()); }
 
-  // One constrained step from q toward target (eqs. 21, 22, then the correction); false when
-  // the manifold cannot be reached or the new node is invalid.
-  bool step_toward(const Eigen::VectorXd& q, const Eigen::VectorXd& target, Eigen::VectorXd& out) {
+  // One constrained step from q toward target (eqs. 21, 22, then the correction), and its edge
+  // checked along its length; false when the manifold cannot be reached or the new node or a
+  // point of the edge is invalid. `kept`: the edge's points the path must keep (check_edge).
+  bool step_toward(const Eigen::VectorXd& q, const Eigen::VectorXd& target, Eigen::VectorXd& out,
+                   std::vector<Eigen::VectorXd>& kept) {
     const Eigen::VectorXd d = target - q;
     const double dist = d.norm();
     if (dist < 1e-12) return false;
@@ -114,34 +131,102 @@ class CBiRRTJmulti : public ob::Planner {
     if (!chain_.correct(out, options_.manifold_tolerance)) return false;
     if ((out - target).norm() >= dist) return false;         // no progress
     if ((out - q).norm() > 2 * options_.step) return false;  // the correction jumped
-    return validity_.check(chain_.anchored(out)).empty();
+    if (!validity_.check(chain_.anchored(out)).empty()) return false;
+    return check_edge(q, out, kept);
+  }
+
+  // The edge between two valid points a, b on the manifold, along its length: points at most
+  // edge_resolution apart are projected and validated; where the chord between consecutive
+  // points strays beyond edge_tolerance at its midpoint, the projected midpoint is added
+  // (bisection). `kept` gets the points strictly between a and b that a path through the edge
+  // must keep: none when the chord a-b itself is within edge_tolerance.
+  bool check_edge(const Eigen::VectorXd& a, const Eigen::VectorXd& b, std::vector<Eigen::VectorXd>& kept) {
+    kept.clear();
+    const double length = (b - a).norm();
+    const int pieces = std::max(1, static_cast<int>(std::ceil(length / options_.edge_resolution - 1e-9)));
+    std::vector<Eigen::VectorXd> points{a};
+    for (int i = 1; i < pieces; ++i) {
+      Eigen::VectorXd p = a + (b - a) * (static_cast<double>(i) / pieces);
+      if (!project_valid(p, points.back(), 2 * length / pieces)) return false;
+      points.push_back(std::move(p));
+    }
+    points.push_back(b);
+    if (chord_within_tolerance(a, b)) return true;
+    for (size_t i = 0; i + 1 < points.size(); ++i) {
+      if (i > 0) kept.push_back(points[i]);
+      if (!refine(points[i], points[i + 1], kMaxBisections, kept)) return false;
+    }
+    return true;
   }
 
   std::vector<Eigen::VectorXd> path;
 
  private:
+  static constexpr int kMaxBisections = 8;
   struct Motion {
     Eigen::VectorXd q;
     Motion* parent;
+    std::vector<Eigen::VectorXd> via;  // points kept on the edge from the parent to q, in that order
   };
   using Tree = std::shared_ptr<ompl::NearestNeighbors<Motion*>>;
 
-  Motion* add(Tree& tree, const Eigen::VectorXd& q, Motion* parent) {
-    motions_.push_back(std::make_unique<Motion>(Motion{q, parent}));
+  Motion* add(Tree& tree, const Eigen::VectorXd& q, Motion* parent, std::vector<Eigen::VectorXd> via) {
+    motions_.push_back(std::make_unique<Motion>(Motion{q, parent, std::move(via)}));
     tree->add(motions_.back().get());
     return motions_.back().get();
+  }
+
+  // The path start -> from_start -> (bridge) -> from_goal -> goal with every kept edge point.
+  void join(Motion* from_start, Motion* from_goal, const std::vector<Eigen::VectorXd>& bridge) {
+    path.clear();
+    for (Motion* m = from_start; m; m = m->parent) {
+      path.push_back(m->q);
+      for (auto it = m->via.rbegin(); it != m->via.rend(); ++it) path.push_back(*it);
+    }
+    std::reverse(path.begin(), path.end());
+    path.insert(path.end(), bridge.begin(), bridge.end());
+    for (Motion* m = from_goal; m; m = m->parent) {
+      path.push_back(m->q);
+      for (auto it = m->via.rbegin(); it != m->via.rend(); ++it) path.push_back(*it);
+    }
+  }
+
+  // Projects p onto the manifold and validates it; false when it cannot be projected, lands
+  // farther than `max_jump` from `previous` (another branch of the manifold) or is invalid.
+  bool project_valid(Eigen::VectorXd& p, const Eigen::VectorXd& previous, double max_jump) {
+    if (!chain_.correct(p, options_.manifold_tolerance)) return false;
+    if ((p - previous).norm() > max_jump) return false;
+    return validity_.check(chain_.anchored(p)).empty();
+  }
+
+  bool chord_within_tolerance(const Eigen::VectorXd& a, const Eigen::VectorXd& b) {
+    if (chain_.codimension() == 0) return true;
+    chain_.error(0.5 * (a + b), e_);
+    return e_.cwiseAbs().maxCoeff() <= options_.edge_tolerance;
+  }
+
+  // Bisects a-b until every chord is within edge_tolerance, appending the midpoints in order.
+  bool refine(const Eigen::VectorXd& a, const Eigen::VectorXd& b, int depth, std::vector<Eigen::VectorXd>& out) {
+    if (chord_within_tolerance(a, b)) return true;
+    if (depth == 0) return false;
+    Eigen::VectorXd m = 0.5 * (a + b);
+    if (!project_valid(m, a, (b - a).norm())) return false;
+    if (!refine(a, m, depth - 1, out)) return false;
+    out.push_back(m);
+    return refine(m, b, depth - 1, out);
   }
 
   // Constrained extend (CBiRRT): step toward the target until it is reached or stuck; returns
   // the last node added (nullptr when not even one step succeeded).
   Motion* extend(Tree& tree, const Eigen::VectorXd& target, const ob::PlannerTerminationCondition& ptc) {
-    Motion probe{target, nullptr};
+    Motion probe{target, nullptr, {}};
     Motion* near = tree->nearest(&probe);
     Motion* last = nullptr;
     Eigen::VectorXd next;
+    std::vector<Eigen::VectorXd> via;
     while (!ptc && (near->q - target).norm() > options_.step) {
-      if (!step_toward(near->q, target, next)) break;
-      near = last = add(tree, next, near);
+      if (!step_toward(near->q, target, next, via)) break;
+      near = last = add(tree, next, near, via);
     }
     if ((near->q - target).norm() <= options_.step) return near;
     return last;
@@ -151,12 +236,15 @@ class CBiRRTJmulti : public ob::Planner {
   ChainValidity& validity_;
   CbirrtOptions options_;
   std::mt19937_64 rng_;
+  Eigen::VectorXd e_;
   std::vector<std::unique_ptr<Motion>> motions_;
   Tree start_, goal_;
 };
 
-// Shortcuts that stay on the manifold: replace a stretch by a direct constrained extension.
+// Shortcuts that stay on the manifold: replace a stretch by a direct constrained extension,
+// every edge of it checked as the planner checks its own.
 void shortcut(CBiRRTJmulti& planner, std::vector<Eigen::VectorXd>& path, const CbirrtOptions& o, std::mt19937_64& rng) {
+  std::vector<Eigen::VectorXd> via;
   for (int attempt = 0; attempt < o.shortcut_attempts && path.size() > 2; ++attempt) {
     std::uniform_int_distribution<size_t> pick(0, path.size() - 1);
     size_t i = pick(rng), j = pick(rng);
@@ -166,13 +254,16 @@ void shortcut(CBiRRTJmulti& planner, std::vector<Eigen::VectorXd>& path, const C
     Eigen::VectorXd next;
     bool ok = true;
     while ((bridge.back() - path[j]).norm() > o.step) {
-      if (!planner.step_toward(bridge.back(), path[j], next) || bridge.size() > j - i) {
+      if (!planner.step_toward(bridge.back(), path[j], next, via) || bridge.size() > j - i) {
         ok = false;
         break;
       }
+      bridge.insert(bridge.end(), via.begin(), via.end());
       bridge.push_back(next);
     }
-    if (!ok || bridge.size() >= j - i) continue;
+    if (!ok || !planner.check_edge(bridge.back(), path[j], via)) continue;
+    bridge.insert(bridge.end(), via.begin(), via.end());
+    if (bridge.size() >= j - i) continue;
     std::vector<Eigen::VectorXd> out(path.begin(), path.begin() + static_cast<long>(i));
     out.insert(out.end(), bridge.begin(), bridge.end());
     out.insert(out.end(), path.begin() + static_cast<long>(j), path.end());
@@ -253,8 +344,8 @@ namespace {
 
 class ChainConstraint : public ob::Constraint {
  public:
-  explicit ChainConstraint(ClosedChain& chain)
-      : ob::Constraint(chain.dimension(), chain.codimension(), 1e-5), chain_(chain) {}
+  ChainConstraint(ClosedChain& chain, double tolerance)
+      : ob::Constraint(chain.dimension(), chain.codimension(), tolerance), chain_(chain) {}
   void function(const Eigen::Ref<const Eigen::VectorXd>& x, Eigen::Ref<Eigen::VectorXd> out) const override {
     chain_.error(x, out);
     out = -out;  // OMPL wants F(x) = 0 with F = x(y) - x_d
@@ -283,13 +374,11 @@ CbirrtResult plan_ompl_projected(const Model& model, const std::vector<Contact>&
     result.message = "no closed chain: nothing to project on";
     return result;
   }
-  auto constraint = std::make_shared<ChainConstraint>(chain);
+  auto constraint = std::make_shared<ChainConstraint>(chain, options.manifold_tolerance);
   auto space = std::make_shared<ob::ProjectedStateSpace>(joint_space(model), constraint);
-  space->setDelta(options.step);
+  space->setDelta(std::min(options.step, options.edge_resolution));  // validity resolution along motions
   auto si = std::make_shared<ob::ConstrainedSpaceInformation>(space);
-  int checks = 0;
   si->setStateValidityChecker([&](const ob::State* s) {
-    ++checks;
     const Eigen::VectorXd q = *s->as<ob::ConstrainedStateSpace::StateType>();
     return validity.check(chain.anchored(q)).empty();
   });
@@ -298,14 +387,16 @@ CbirrtResult plan_ompl_projected(const Model& model, const std::vector<Contact>&
   start->as<ob::ConstrainedStateSpace::StateType>()->copy(q_start);
   goal->as<ob::ConstrainedStateSpace::StateType>()->copy(q_goal);
   ss.setStartAndGoalStates(start, goal);
-  ss.setPlanner(std::make_shared<og::RRTConnect>(si, true));
+  auto planner = std::make_shared<og::RRTConnect>(si);
+  planner->setRange(options.step);  // its extension step: epsilon, as ours
+  ss.setPlanner(planner);
   ss.setup();
   const auto t0 = Clock::now();
   const ob::PlannerStatus status = ss.solve(options.time_limit);
   result.planning_time = std::chrono::duration<double>(Clock::now() - t0).count();
   ob::PlannerData data(si);
   ss.getPlannerData(data);
-  result.nodes = static_cast<int>(data.numVertices());
+  result.nodes = std::max(0, static_cast<int>(data.numVertices()) - 2);  // as ours: without start and goal
   result.time_per_node = result.nodes > 0 ? result.planning_time / result.nodes : 0;
   result.solved = status == ob::PlannerStatus::EXACT_SOLUTION;
   if (!result.solved) {
@@ -313,9 +404,9 @@ CbirrtResult plan_ompl_projected(const Model& model, const std::vector<Contact>&
     return result;
   }
   og::PathGeometric& path = ss.getSolutionPath();
+  path.interpolate();  // along its geodesics
   for (size_t i = 0; i < path.getStateCount(); ++i)
     result.path.push_back(*path.getState(i)->as<ob::ConstrainedStateSpace::StateType>());
-  (void)checks;
   return result;
 }
 

@@ -99,7 +99,9 @@ void ForceDistribution::set_torque_bounds(const Eigen::VectorXd& tau_offset) {
 const ForceDistributionResult& ForceDistribution::finish(const Eigen::VectorXd& F, const Vec6& w,
                                                          const Eigen::VectorXd& tau_offset) {
   ForceDistributionResult& r = result_;
-  r.e_qp = (w - qp_.A_eq * F).norm();
+  Vec6 residual = w;
+  residual.noalias() -= qp_.A_eq * F;
+  r.e_qp = residual.norm();
   r.tau.noalias() = -J_.rightCols(model_->nq()).transpose() * F;
   if (tau_offset.size()) r.tau += tau_offset;
   int row = 0;
@@ -126,10 +128,12 @@ const ForceDistributionResult& ForceDistribution::solve(const Vec6& w, const Eig
     r.message = "desired wrenches or torque offsets have the wrong size";
     return r;
   }
+  solver_.options.warm_start = residual_solver_.options.warm_start = options.warm_start;
   set_torque_bounds(tau_offset);
   // (25): (F - F_d)' Q (F - F_d) = 1/2 F' H F - (H F_d)' F + const, with H = 2 Q
   if (desired.size()) {
-    qp_.g.noalias() = -(qp_.H * desired);
+    qp_.g.noalias() = qp_.H * desired;
+    qp_.g = -qp_.g;
   } else {
     qp_.g.setZero();
   }

@@ -228,14 +228,17 @@ SequencePlan plan_all_transitions(const Model& model, CollisionChecker* checker,
       through.push_back(shared.y);
       // CBiRRT leg by leg through `points`; the path's nodes that are the IK's stances in `at`
       std::map<size_t, ComConfiguration> path_stances;  // node index -> the IK's stance
+      std::vector<PathLeg> legs;
       auto plan_through = [&](const std::vector<ComConfiguration>& points, std::map<size_t, ComConfiguration>& at) {
         CbirrtResult joined;
         at = {{0, points[0]}};
+        legs.clear();
         for (size_t s = 0; s + 1 < points.size(); ++s) {
           po.time_limit = std::min({options.path.time_limit, options.first_path_time_limit * std::pow(2.0, attempt),
                                     std::max(0.1, options.time_limit - elapsed())});
           CbirrtResult leg = plan_cbirrt(model, chain_set, checker, points[s].q, points[s + 1].q, po);
           if (!leg.solved) return leg;
+          legs.push_back(PathLeg{chain_set, po.free_contacts, points[s].q, points[s + 1].q, leg.path.size()});
           joined.path.insert(joined.path.end(), leg.path.begin() + (joined.path.empty() ? 0 : 1), leg.path.end());
           at[joined.path.size() - 1] = points[s + 1];
         }
@@ -260,6 +263,7 @@ SequencePlan plan_all_transitions(const Model& model, CollisionChecker* checker,
       paths.push_back(path.path);
       stances.push_back(std::move(path_stances));
       stats.path_nodes = static_cast<int>(path.path.size());
+      stats.legs = std::move(legs);
       previous = shared.y;
       done = true;
       if (options.progress) options.progress(k + 1, sequence.size() - 1, transition);

@@ -11,6 +11,12 @@ namespace mc::qp {
 namespace {
 constexpr double kInf = std::numeric_limits<double>::infinity();
 constexpr double kEps = std::numeric_limits<double>::epsilon();
+
+// The scale a row's violation is measured against: |a_i| (1 + |x|) + |b_i|. It scales with the
+// row, so multiplying a row (a, b) by any factor does not change which points satisfy it.
+double row_tolerance_scale(double row_norm, double b, double x_norm) {
+  return row_norm * (1.0 + x_norm) + std::fabs(b);
+}
 }  // namespace
 
 const char* to_string(Status s) {
@@ -62,6 +68,17 @@ bool Solver::check_input(const MatrixRef& H, const VectorRef& g, const MatrixRef
     fail(Status::kInvalidInput, "a coefficient is not finite");
     return false;
   }
+  // Only the symmetric part of H enters the objective; a non-symmetric H is a caller's error
+  // (an upper triangle passed for the full matrix), never silently reinterpreted.
+  const double h_scale = H.cwiseAbs().maxCoeff();
+  for (Eigen::Index j = 0; j < n; ++j)
+    for (Eigen::Index i = j + 1; i < n; ++i)
+      if (std::fabs(H(i, j) - H(j, i)) > 1e-12 * h_scale) {
+        fail(Status::kInvalidInput, "H is not symmetric: H(" + std::to_string(i) + "," + std::to_string(j) +
+                                        ") = " + std::to_string(H(i, j)) + " but H(" + std::to_string(j) + "," +
+                                        std::to_string(i) + ") = " + std::to_string(H(j, i)));
+        return false;
+      }
   return true;
 }
 
@@ -138,7 +155,7 @@ bool Solver::add_equalities(const MatrixRef& A_eq, const VectorRef& b_eq) {
     directions(np_);
     const double residual = np_.dot(x_) - b_eq[i];
     const double curvature = d_.tail(n_ - q_).squaredNorm();  // = z' n_p
-    const double scale = 1.0 + std::fabs(b_eq[i]) + np_.norm() * x_.norm();
+    const double scale = row_tolerance_scale(np_.norm(), b_eq[i], x_.norm());
     if (curvature <= kEps * kEps * np_.squaredNorm() * 1e4) {
       // n_p lies in the span of the active normals: redundant if consistent, else contradictory.
       if (std::fabs(residual) <= options.feasibility_tolerance * scale) continue;
@@ -186,7 +203,8 @@ Status Solver::solve(const MatrixRef& H, const VectorRef& g, const MatrixRef& A_
   message_.clear();
   if (!check_input(H, g, A_eq, b_eq, A_in, b_in)) return status_;
   resize(static_cast<int>(H.rows()), static_cast<int>(A_eq.rows()), static_cast<int>(A_in.rows()));
-  if (n_eq_ > n_) return fail(Status::kInfeasible, "more equalities than variables");
+  // More equalities than variables are fine while they are consistent: the dependent ones are
+  // recognised one by one in add_equalities().
 
   // A diagonal H (weighted least norm, as in force distribution) needs no factorization.
   diagonal_ = H.isDiagonal(0.0);
@@ -225,7 +243,7 @@ Status Solver::solve(const MatrixRef& H, const VectorRef& g, const MatrixRef& A_
     double worst = 0;
     for (int i = 0; i < n_in_; ++i) {
       if (is_active[i]) continue;
-      const double scale = 1.0 + std::fabs(b_in[i]) + row_scale_[i] * x_norm;
+      const double scale = row_tolerance_scale(row_scale_[i], b_in[i], x_norm);
       if (slack_[i] < -options.feasibility_tolerance * scale && slack_[i] / scale < worst)
         worst = slack_[i] / scale, p = i;
     }
@@ -275,7 +293,8 @@ Status Solver::solve(const MatrixRef& H, const VectorRef& g, const MatrixRef& A_
     }
   }
 
-  objective_ = 0.5 * x_.dot(H * x_) + g.dot(x_);
+  tmp_.noalias() = H * x_;
+  objective_ = 0.5 * x_.dot(tmp_) + g.dot(x_);
   lambda_eq_.setZero(), lambda_in_.setZero();
   active_in_.clear();
   for (int k = 0; k < q_; ++k) {

@@ -8,10 +8,19 @@
 // state space, nearest-neighbour structure and planner interface (OMPL headers stay in the
 // .cpp files).
 //
+// Edges: every edge of a tree and the one that connects the trees is checked along its length
+// before it is used: points at most edge_resolution apart on it are projected onto the
+// manifold and validated, and wherever the straight chord between two consecutive path points
+// strays more than edge_tolerance from the manifold (measured at its midpoint) the projected
+// midpoint is kept in the path. So every point of the returned path lies on the manifold to
+// manifold_tolerance and every chord between consecutive points to edge_tolerance.
+//
 // For comparison, in the same code base:
-//   - use_null_space = false: the paper's "pure CBiRRT" (the step is only corrected);
+//   - use_null_space = false: the standard CBiRRT of Berenson et al. (IJRR 2011): extend in
+//     joint space, then project onto the manifold (the paper's "pure CBiRRT");
 //   - plan_ompl_projected(): stock OMPL ProjectedStateSpace + RRTConnect on the same
-//     closed-chain constraint (our analytic J_multi as its Jacobian).
+//     closed-chain constraint (our analytic J_multi as its Jacobian), its range = epsilon and
+//     its projection tolerance = ours.
 #pragma once
 
 #include <string>
@@ -22,11 +31,13 @@
 namespace mc {
 
 struct CbirrtOptions {
-  double step = 0.05;          // epsilon of eq. (21) [rad]
-  bool use_null_space = true;  // eq. (22)
-  double time_limit = 5.0;     // [s]
-  uint64_t seed = 1;           // same seed, same path
-  double manifold_tolerance = 1e-5;
+  double step = 0.05;                // epsilon of eq. (21) [rad]
+  bool use_null_space = true;        // eq. (22)
+  double time_limit = 5.0;           // [s]
+  uint64_t seed = 1;                 // same seed, same path
+  double manifold_tolerance = 1e-5;  // [m, rad] of every path point
+  double edge_resolution = 0.05;     // [rad] between the points an edge is validated at (OMPL's delta)
+  double edge_tolerance = 1e-4;      // [m, rad] of a chord between consecutive path points
   int shortcut_attempts = 50;
   std::vector<Contact> free_contacts;  // of free end effectors that start or end the path in contact
 };
@@ -35,7 +46,7 @@ struct CbirrtResult {
   bool solved = false;
   std::vector<Eigen::VectorXd> path;  // joint configurations, start to goal, each on the manifold
   double planning_time = 0;           // [s]
-  int nodes = 0;                      // added to both trees
+  int nodes = 0;                      // added to both trees (start and goal not counted)
   double time_per_node = 0;           // [s] planning time / nodes
   std::string message;
 };
@@ -44,7 +55,10 @@ struct CbirrtResult {
 CbirrtResult plan_cbirrt(const Model& model, const std::vector<Contact>& contacts, CollisionChecker* checker,
                          const Eigen::VectorXd& q_start, const Eigen::VectorXd& q_goal, const CbirrtOptions& options);
 
-// Baseline: OMPL's ProjectedStateSpace with RRTConnect (step = the state space's delta).
+// Baseline: OMPL's ProjectedStateSpace with RRTConnect, as its users set it up: range =
+// options.step, projection tolerance = options.manifold_tolerance, the space's delta (its
+// validity resolution along a motion) = min(step, edge_resolution); the path is OMPL's,
+// interpolated along its geodesics. nodes: vertices of its trees.
 CbirrtResult plan_ompl_projected(const Model& model, const std::vector<Contact>& contacts, CollisionChecker* checker,
                                  const Eigen::VectorXd& q_start, const Eigen::VectorXd& q_goal,
                                  const CbirrtOptions& options);

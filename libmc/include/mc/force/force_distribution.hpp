@@ -35,6 +35,10 @@ struct ForceDistributionOptions {
   double torque_weight = 10.0;    // diagonal of Q for moment components [1/(N m)^2]
   bool torque_limits = true;      // eq. (17) with the model's effort limits (joints without one are free)
   double exact_tolerance = 1e-9;  // e_qp below this (relative to |w|) counts as an exact solution
+  // Start each QP from the previous solve's active set (qp::Options::warm_start): the same
+  // answer in fewer iterations when a QP repeats with small changes (a controller's ticks, the
+  // stance IK's finite differences).
+  bool warm_start = true;
 };
 
 struct ForceDistributionResult {

@@ -61,6 +61,16 @@ struct PlanWaypoint {
   std::vector<Eigen::VectorXd> wrenches;  // per contact of sequence[contact_set], same order, contact frames
 };
 
+// One CBiRRT problem of a plan: a path on the closed chain of `chain` (anchor first, contacts
+// as planned, i.e. with the plan's margins) between two stances, with the free end effectors'
+// contacts at its ends. Enough to plan that path again (benchmarks, debugging).
+struct PathLeg {
+  std::vector<Contact> chain;
+  std::vector<Contact> free_contacts;
+  Eigen::VectorXd q_start, q_goal;
+  size_t path_points = 0;
+};
+
 // How a transition S_k -> S_k+1 was planned.
 struct TransitionStats {
   std::string name;                                // "[L1,R1] -> [L1,R1,H1]"
@@ -69,6 +79,7 @@ struct TransitionStats {
   int stance_iterations = 0, stance_restarts = 0;  // of the IK, all attempts
   double path_time = 0;                            // [s] in CBiRRT, all attempts
   int path_nodes = 0;                              // of the path kept
+  std::vector<PathLeg> legs;                       // the paths kept: one, or one per lift-then-step leg
   std::vector<std::string> failures;               // why each failed attempt failed
 };
 

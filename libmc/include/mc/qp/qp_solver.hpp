@@ -5,7 +5,10 @@
 //   subject to  A_eq x  = b_eq
 //               A_in x <= b_in
 //
-// H must be symmetric positive definite. The method starts from the unconstrained minimum
+// H must be symmetric positive definite (a non-symmetric H is refused as kInvalidInput). Each
+// constraint's violation is measured relative to its row's scale |a_i| (1 + |x|) + |b_i|, so
+// rows of any magnitude are treated alike; consistent redundant equalities (even more of them
+// than variables) are accepted, contradictory ones reported. The method starts from the unconstrained minimum
 // and adds violated constraints one at a time while keeping the dual iterate feasible, so
 // infeasibility is detected (no step can reduce a violation) rather than iterated on.
 // Workspace is allocated for the problem sizes of the first call and reused while they stay
@@ -28,7 +31,7 @@ enum class Status {
   kInfeasible,           // the constraints have no common point (or equalities contradict)
   kNotPositiveDefinite,  // H is not (numerically) symmetric positive definite
   kIterationLimit,
-  kInvalidInput,  // sizes do not match, or a number is not finite
+  kInvalidInput,  // sizes do not match, a number is not finite, or H is not symmetric
 };
 const char* to_string(Status s);
 
