@@ -143,6 +143,13 @@ target_include_directories(test_control PRIVATE control)
 target_compile_definitions(test_control PRIVATE MC_CONFIG_DIR="${MC_CONFIG_DIR}")
 gtest_discover_tests(test_control DISCOVERY_MODE PRE_TEST PROPERTIES TIMEOUT 300)
 
+# Its own binary: it replaces the C allocator to count the controller tick's allocations.
+add_executable(test_tick_allocations control/test_tick_allocations.cpp)
+target_link_libraries(test_tick_allocations PRIVATE mc_control mc_plan mc_sim GTest::gtest_main)
+target_include_directories(test_tick_allocations PRIVATE support control)
+target_compile_definitions(test_tick_allocations PRIVATE MC_CONFIG_DIR="${MC_CONFIG_DIR}")
+gtest_discover_tests(test_tick_allocations DISCOVERY_MODE PRE_TEST PROPERTIES TIMEOUT 300)
+
 add_executable(test_whole_body_ctrl_udp integration/test_whole_body_ctrl_udp.cpp)
 target_link_libraries(test_whole_body_ctrl_udp PRIVATE mc_lcmtypes GTest::gtest_main)
 target_include_directories(test_whole_body_ctrl_udp PRIVATE support)

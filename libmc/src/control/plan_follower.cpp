@@ -21,22 +21,26 @@ const PlanReference::Sample& PlanFollower::tick(double dt, std::vector<GraspEven
   if (started_ && !holding_) time_ = std::min(time_ + dt, reference_.duration());
   started_ = true;
   const PlanReference::Sample& s = reference_.sample(time_);
-  std::vector<std::string> now;
+  // labels by pointer into the plan's own contacts: no string is copied on a plain tick
+  now_.clear();
+  auto held = [](const std::vector<const std::string*>& labels, const std::string& label) {
+    return std::any_of(labels.begin(), labels.end(), [&](const std::string* l) { return *l == label; });
+  };
   for (const auto& b : s.reference.balancing)
     if (b.contact.type == Contact::Type::kBilateral) {
-      now.push_back(b.contact.label);
-      if (std::find(grasped_.begin(), grasped_.end(), b.contact.label) == grasped_.end())
-        events.push_back({true, b.contact.end_effector, b.contact.label});
+      now_.push_back(&b.contact.label);
+      if (!held(grasped_, b.contact.label)) events.push_back({true, b.contact.end_effector, b.contact.label});
     }
-  for (const auto& label : grasped_)
-    if (std::find(now.begin(), now.end(), label) == now.end()) {
+  for (const std::string* label : grasped_)
+    if (!held(now_, *label)) {
       std::string ee;
       for (const auto& set : reference_.plan().sequence)
         for (const auto& c : set)
-          if (c.label == label) ee = c.end_effector;
-      events.push_back({false, ee, label});
+          if (c.label == *label) ee = c.end_effector;
+      events.push_back({false, ee, *label});
     }
-  grasped_ = now;
+  // the labels point into the reference's contacts of each set, which live as long as it does
+  grasped_.swap(now_);
   return s;
 }
 

@@ -45,6 +45,16 @@ PlanReference::PlanReference(const Model& model, SequencePlan plan, double conta
   for (const auto& s : plan_.sequence)
     for (const auto& c : s) names.insert(c.end_effector);
   end_effectors_.assign(names.begin(), names.end());
+  for (const auto& set : plan_.sequence) {
+    std::vector<BalanceReference::Balancing> balancing(set.size());
+    for (size_t c = 0; c < set.size(); ++c) {
+      balancing[c].contact = set[c];
+      balancing[c].desired = Eigen::VectorXd::Zero(set[c].dim());
+    }
+    balancing_by_set_.push_back(std::move(balancing));
+  }
+  sample_.reference.q = Eigen::VectorXd::Zero(model.nq());
+  sample_.reference.interaction.reserve(2 * end_effectors_.size());
   Data data(model);
   for (const auto& w : plan_.waypoints) {
     forward_kinematics(model, data, w.config);
@@ -86,31 +96,42 @@ const PlanReference::Sample& PlanReference::sample(double t) {
   sample_.phase = b.phase;
   sample_.contact_set = std::min<int>(b.phase, static_cast<int>(plan_.sequence.size()) - 1);
   const ContactSet& set = plan_.sequence[static_cast<size_t>(sample_.contact_set)];
-  r.balancing.resize(set.size());
+  if (sample_set_ != sample_.contact_set) {  // the set's contacts, built in the constructor
+    if (sample_set_ >= 0) std::swap(r.balancing, balancing_by_set_[static_cast<size_t>(sample_set_)]);
+    std::swap(r.balancing, balancing_by_set_[static_cast<size_t>(sample_.contact_set)]);
+    sample_set_ = sample_.contact_set;
+  }
   for (size_t c = 0; c < set.size(); ++c) {
     auto& bal = r.balancing[c];
-    bal.contact = set[c];
     const Eigen::VectorXd* Fa = wrench_at(plan_, a, set[c]);
     const Eigen::VectorXd* Fb = wrench_at(plan_, b, set[c]);
-    const Eigen::VectorXd zero = Eigen::VectorXd::Zero(set[c].dim());
-    bal.desired = (1 - s) * (Fa ? *Fa : zero) + s * (Fb ? *Fb : zero);
+    bal.desired.setZero();
+    if (Fa) bal.desired += (1 - s) * *Fa;
+    if (Fb) bal.desired += s * *Fb;
     bal.load_scale = Fa && Fb ? 1.0 : Fb ? s : Fa ? 1 - s : 0.0;
   }
-  r.interaction.clear();
-  for (const auto& bal : r.balancing)  // contacts are also held in place, fully while lightly loaded
+  // contacts are also held in place (fully while lightly loaded), the other end effectors follow
+  // the plan: the count first, so that the vector keeps its elements and their names' storage
+  size_t count = 0;
+  for (const auto& bal : r.balancing) count += bal.load_scale < 1.0 || contact_hold_ > 0;
+  for (const auto& ee : end_effectors_)
+    count += std::none_of(set.begin(), set.end(), [&](const Contact& c) { return c.end_effector == ee; });
+  r.interaction.resize(count);
+  size_t next = 0;
+  for (const auto& bal : r.balancing)
     if (bal.load_scale < 1.0 || contact_hold_ > 0) {
-      BalanceReference::Interaction in;
+      BalanceReference::Interaction& in = r.interaction[next++];
       in.end_effector = bal.contact.end_effector;
       in.pose = bal.contact.pose;
+      in.velocity.setZero();
       in.orientation = bal.contact.type == Contact::Type::kUnilateral;
       in.gain_scale = std::max(1.0 - bal.load_scale, contact_hold_);
-      r.interaction.push_back(in);
     }
   for (size_t e = 0; e < end_effectors_.size(); ++e) {
     const bool balancing =
         std::any_of(set.begin(), set.end(), [&](const Contact& c) { return c.end_effector == end_effectors_[e]; });
     if (balancing) continue;
-    BalanceReference::Interaction in;
+    BalanceReference::Interaction& in = r.interaction[next++];
     in.end_effector = end_effectors_[e];
     const Pose& pa = ee_pose_[i][e];
     const Pose& pb = ee_pose_[j][e];
@@ -119,7 +140,8 @@ const PlanReference::Sample& PlanReference::sample(double t) {
     in.pose.R = pa.R * exp_so3(s * rot);
     in.velocity.head<3>() = ds * (pb.p - pa.p);
     in.velocity.tail<3>() = pa.R * (ds * rot);
-    r.interaction.push_back(in);
+    in.orientation = true;
+    in.gain_scale = 1.0;
   }
   return sample_;
 }

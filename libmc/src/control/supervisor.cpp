@@ -30,6 +30,7 @@ Supervisor::Supervisor(const Model& model, SupervisorConfig config, BalanceGains
   if (config_.feet.empty()) throw std::invalid_argument("supervisor: no feet to balance on");
   for (const auto& f : config_.feet)
     if (model_.frame_index(f) < 0) throw std::invalid_argument("supervisor: no frame '" + f + "' in " + model_.name);
+  tick_.events.reserve(8);
 }
 
 bool Supervisor::take_change() {
@@ -61,6 +62,15 @@ std::string Supervisor::follow(const SequencePlan& plan, int64_t id) {
     return name + "it starts " + fmt("%.3f", off) + " m from the current CoM (at most " +
            fmt("%.3f", config_.max_plan_start_error) + ")";
   follower_ = std::make_unique<PlanFollower>(model_, start_from(model_, plan, current_, config_.plan_blend_time));
+  // the controller's workspace for every shape of reference the plan will give it, now rather
+  // than at a tick: at each waypoint and half-way to the next (load ramps)
+  PlanReference ahead(model_, follower_->reference().plan());
+  const auto& waypoints = ahead.plan().waypoints;
+  for (size_t i = 0; i < waypoints.size(); ++i) {
+    controller_.prepare(ahead.sample(waypoints[i].time).reference);
+    if (i + 1 < waypoints.size())
+      controller_.prepare(ahead.sample(0.5 * (waypoints[i].time + waypoints[i + 1].time)).reference);
+  }
   plan_id_ = id;
   set_mode(ControlMode::kFollowing, "following plan " + std::to_string(id));
   return "";

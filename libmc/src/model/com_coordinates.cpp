@@ -31,9 +31,14 @@ void to_com_jacobian(const Data& data, Eigen::Ref<Eigen::MatrixXd> J) {
 }
 
 Eigen::VectorXd com_velocity(const Data& data, const Eigen::VectorXd& nu) {
-  Eigen::VectorXd out = nu;
-  out.head<3>() = data.com_jacobian * nu;
+  Eigen::VectorXd out(nu.size());
+  com_velocity(data, nu, out);
   return out;
+}
+
+void com_velocity(const Data& data, const Eigen::VectorXd& nu, Eigen::VectorXd& out) {
+  out = nu;
+  out.head<3>().noalias() = data.com_jacobian * nu;
 }
 
 Eigen::VectorXd hip_velocity(const Data& data, const Eigen::VectorXd& nu_c) {

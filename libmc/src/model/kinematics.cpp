@@ -78,8 +78,11 @@ void frame_jacobian(const Model& model, const Data& data, int frame, Reference r
   }
   if (ref == Reference::kLocal) {
     const Mat3 Rt = (bp.R * f.placement.R).transpose();
-    J.topRows<3>() = Rt * J.topRows<3>();
-    J.bottomRows<3>() = Rt * J.bottomRows<3>();
+    for (Eigen::Index c = 0; c < J.cols(); ++c) {  // column by column: no temporaries
+      const Vec3 v = J.col(c).head<3>(), w = J.col(c).tail<3>();
+      J.col(c).head<3>().noalias() = Rt * v;
+      J.col(c).tail<3>().noalias() = Rt * w;
+    }
   }
 }
 

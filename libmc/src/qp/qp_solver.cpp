@@ -44,7 +44,8 @@ void Solver::resize(int n, int n_eq, int n_in) {
   x_.resize(n), tmp_.resize(n), inv_sqrt_diag_.resize(n), d_.resize(n), z_.resize(n), r_.resize(n), u_.resize(n),
       np_.resize(n);
   slack_.resize(n_in), row_scale_.resize(n_in), lambda_eq_.resize(n_eq), lambda_in_.resize(n_in);
-  active_.reserve(n), active_in_.reserve(n), previous_active_in_.reserve(n);
+  J_eq_.resize(n, n), R_eq_.resize(n, n), x_eq_.resize(n), u_eq_.resize(n);
+  active_.reserve(n), active_in_.reserve(n), previous_active_in_.reserve(n), active_eq_.reserve(n);
   previous_active_in_.clear();
 }
 
@@ -60,9 +61,16 @@ bool Solver::check_input(const MatrixRef& H, const VectorRef& g, const MatrixRef
                                     std::to_string(b_in.size()));
     return false;
   }
+  return true;
+}
+
+bool Solver::check_values(const MatrixRef& H, const VectorRef& g, const MatrixRef& A_eq, const VectorRef& b_eq,
+                          const MatrixRef& A_in, const VectorRef& b_in) {
+  const auto n = H.rows();
   // A sum is finite when every term is (inf and NaN propagate); only a non-finite sum (which
-  // may also be an overflow of huge finite values) needs the element-wise check.
-  const double sum = H.sum() + g.sum() + A_eq.sum() + b_eq.sum() + A_in.sum() + b_in.sum();
+  // may also be an overflow of huge finite values) needs the element-wise check. A_in enters
+  // through its row norms (row_scale_, computed before), which propagate the same way.
+  const double sum = H.sum() + g.sum() + A_eq.sum() + b_eq.sum() + row_scale_.sum() + b_in.sum();
   if (!std::isfinite(sum) && (!H.allFinite() || !g.allFinite() || !A_eq.allFinite() || !b_eq.allFinite() ||
                               !A_in.allFinite() || !b_in.allFinite())) {
     fail(Status::kInvalidInput, "a coefficient is not finite");
@@ -70,6 +78,7 @@ bool Solver::check_input(const MatrixRef& H, const VectorRef& g, const MatrixRef
   }
   // Only the symmetric part of H enters the objective; a non-symmetric H is a caller's error
   // (an upper triangle passed for the full matrix), never silently reinterpreted.
+  if (diagonal_) return true;
   const double h_scale = H.cwiseAbs().maxCoeff();
   for (Eigen::Index j = 0; j < n; ++j)
     for (Eigen::Index i = j + 1; i < n; ++i)
@@ -91,7 +100,9 @@ void Solver::reset_to_unconstrained(const VectorRef& g) {
     J_.setIdentity();
     llt_.matrixU().solveInPlace(J_);
   }
-  x_.noalias() = -(J_ * (J_.transpose() * g));
+  tmp_.noalias() = J_.transpose() * g;
+  x_.noalias() = J_ * tmp_;
+  x_ = -x_;
   q_ = 0;
   active_.clear();
 }
@@ -205,9 +216,11 @@ Status Solver::solve(const MatrixRef& H, const VectorRef& g, const MatrixRef& A_
   resize(static_cast<int>(H.rows()), static_cast<int>(A_eq.rows()), static_cast<int>(A_in.rows()));
   // More equalities than variables are fine while they are consistent: the dependent ones are
   // recognised one by one in add_equalities().
-
+  // Scale of each inequality row for the violation test, once per solve.
+  row_scale_.noalias() = A_in.rowwise().norm();
   // A diagonal H (weighted least norm, as in force distribution) needs no factorization.
   diagonal_ = H.isDiagonal(0.0);
+  if (!check_values(H, g, A_eq, b_eq, A_in, b_in)) return status_;
   if (diagonal_) {
     if (!(H.diagonal().minCoeff() > 1e-12 * H.diagonal().cwiseAbs().maxCoeff()))
       return fail(Status::kNotPositiveDefinite, "H is not positive definite (a diagonal entry is not positive)");
@@ -221,9 +234,18 @@ Status Solver::solve(const MatrixRef& H, const VectorRef& g, const MatrixRef& A_
 
   reset_to_unconstrained(g);
   if (!add_equalities(A_eq, b_eq)) return status_;
-  if (options.warm_start && !previous_active_in_.empty() && !try_warm_start(A_in, b_in)) {
-    reset_to_unconstrained(g);  // the old set does not fit this problem: start cold
-    add_equalities(A_eq, b_eq);
+  warm_started_ = false;
+  if (options.warm_start && !previous_active_in_.empty()) {
+    // the state after the equalities, to go back to when the old set does not fit this problem
+    J_eq_ = J_, R_eq_ = R_, x_eq_ = x_, u_eq_ = u_;
+    active_eq_ = active_;
+    const int q_eq = q_;
+    warm_started_ = try_warm_start(A_in, b_in);
+    if (!warm_started_) {
+      J_ = J_eq_, R_ = R_eq_, x_ = x_eq_, u_ = u_eq_;
+      active_ = active_eq_;
+      q_ = q_eq;
+    }
   }
 
   const int max_iter = options.max_iterations > 0 ? options.max_iterations : 10 * (n_ + n_eq_ + n_in_) + 50;
@@ -232,8 +254,6 @@ Status Solver::solve(const MatrixRef& H, const VectorRef& g, const MatrixRef& A_
   for (int k = 0; k < q_; ++k)
     if (active_[k] >= 0) is_active[active_[k]] = 1;
 
-  // Scale of each inequality row for the violation test, once per solve.
-  row_scale_.noalias() = A_in.rowwise().norm();
   for (;;) {
     // Step 1: the most violated inactive inequality (violation scaled by its row).
     slack_ = b_in;

@@ -20,6 +20,8 @@
 // interaction compliance (plan_reference.hpp does so for soles being loaded or unloaded).
 #pragma once
 
+#include <Eigen/Cholesky>
+#include <memory>
 #include <string>
 #include <vector>
 
@@ -86,27 +88,42 @@ struct BalanceOutput {
   bool ok() const { return status == ForceDistributionResult::Status::kExact; }
 };
 
+// A tick allocates nothing once the workspace of its reference's shape (the number and kinds
+// of balancing contacts and the interaction rows) exists: each shape gets its own, made the
+// first time it is met or ahead of time by prepare() (the supervisor prepares every shape of a
+// plan when it takes the plan over), so a contact switch does not allocate either.
 class BalanceController {
  public:
   BalanceController(const Model& model, BalanceGains gains = {}, ForceDistributionOptions force = {});
 
   // One control tick from the measured configuration and velocity nu = (v_b, w_b, qdot).
   const BalanceOutput& compute(const Configuration& config, const Eigen::VectorXd& nu, const BalanceReference& ref);
+  // Makes the workspace of `ref`'s shape, so that compute() on it does not allocate.
+  void prepare(const BalanceReference& ref);
 
   const BalanceGains& gains() const { return gains_; }
   BalanceGains& gains() { return gains_; }
   const Data& data() const { return data_; }
 
  private:
+  struct Workspace {  // everything whose size depends on the reference's shape
+    int balancing = 0, k = 0, k_int = 0;
+    ForceDistribution force;
+    BalanceOutput out;
+    std::vector<Contact> contacts;
+    Eigen::MatrixXd J_int, J_all_l, JJt;
+    Eigen::LDLT<Eigen::MatrixXd> ldlt;
+    Eigen::VectorXd F_int, desired, weights, projected, y;
+  };
+  Workspace& workspace(const BalanceReference& ref);
+
   const Model& model_;
   BalanceGains gains_;
+  ForceDistributionOptions force_options_;
   Data data_;
-  ForceDistribution force_;
-  BalanceOutput out_;
-  std::vector<Contact> contacts_;
+  std::vector<std::unique_ptr<Workspace>> workspaces_;
   Mat6X Jf_;
-  Eigen::MatrixXd J_int_, J_all_l_;
-  Eigen::VectorXd F_int_, desired_, weights_;
+  Eigen::VectorXd nu_c_, tau_offset_, tau_null_;
 };
 
 }  // namespace mc

@@ -22,7 +22,9 @@ SequencePlan start_from(const Model& model, SequencePlan plan, const Configurati
 
 class PlanFollower {
  public:
-  PlanFollower(const Model& model, SequencePlan plan) : reference_(model, std::move(plan)) {}
+  PlanFollower(const Model& model, SequencePlan plan) : reference_(model, std::move(plan)) {
+    grasped_.reserve(8), now_.reserve(8);
+  }
 
   // Advances plan time by dt (not while holding) and returns the reference; `events` receives
   // the grasps and releases due at this tick.
@@ -39,7 +41,9 @@ class PlanFollower {
   double time_ = 0;
   bool holding_ = false;
   bool started_ = false;
-  std::vector<std::string> grasped_;  // labels of bilateral contacts held now
+  // labels of the bilateral contacts held now (pointing into the reference's contacts, which
+  // stay where they are while it lives), and the same for the tick being computed
+  std::vector<const std::string*> grasped_, now_;
 };
 
 }  // namespace mc

@@ -46,6 +46,10 @@ class PlanReference {
   std::vector<std::vector<Pose>> ee_pose_;  // per waypoint, per end effector
   double contact_hold_ = 0.3;
   Sample sample_;
+  // sample() allocates nothing: the balancing contacts of each contact set are built once, and
+  // sample_.reference.balancing is swapped with the set's when the set changes
+  std::vector<std::vector<BalanceReference::Balancing>> balancing_by_set_;
+  int sample_set_ = -1;  // the set whose contacts sample_.reference.balancing holds
 };
 
 }  // namespace mc

@@ -29,6 +29,8 @@ Configuration from_com_configuration(const Model& model, Data& data, const ComCo
 void to_com_jacobian(const Data& data, Eigen::Ref<Eigen::MatrixXd> J);
 // T nu and T^-1 nu_c (needs com_jacobian).
 Eigen::VectorXd com_velocity(const Data& data, const Eigen::VectorXd& nu);
+// The same into `out` (nv), without allocating.
+void com_velocity(const Data& data, const Eigen::VectorXd& nu, Eigen::VectorXd& out);
 Eigen::VectorXd hip_velocity(const Data& data, const Eigen::VectorXd& nu_c);
 
 }  // namespace mc

@@ -60,6 +60,8 @@ class Solver {
   // Indices of the inequality rows active at the solution.
   const std::vector<int>& active_inequalities() const { return active_in_; }
   int iterations() const { return iterations_; }
+  // Whether the last solve started from the previous active set (the warm start was accepted).
+  bool warm_started() const { return warm_started_; }
   Status status() const { return status_; }
   // Why the last solve did not succeed, naming the constraint where possible.
   const std::string& message() const { return message_; }
@@ -68,6 +70,8 @@ class Solver {
   void resize(int n, int n_eq, int n_in);
   bool check_input(const MatrixRef& H, const VectorRef& g, const MatrixRef& A_eq, const VectorRef& b_eq,
                    const MatrixRef& A_in, const VectorRef& b_in);
+  bool check_values(const MatrixRef& H, const VectorRef& g, const MatrixRef& A_eq, const VectorRef& b_eq,
+                    const MatrixRef& A_in, const VectorRef& b_in);
   void reset_to_unconstrained(const VectorRef& g);
   // Step directions for adding the constraint with normal n: d = J' n, z = J2 d2, r = R^-1 d1.
   void directions(const Eigen::VectorXd& n);
@@ -87,6 +91,10 @@ class Solver {
   std::vector<int> active_;  // active constraints: equalities as -1 - i, inequalities as i
   std::vector<int> active_in_, previous_active_in_;
   std::vector<char> active_flags_;
+  Eigen::MatrixXd J_eq_, R_eq_;  // the factorization after the equalities (warm start's fallback)
+  Eigen::VectorXd x_eq_, u_eq_;
+  std::vector<int> active_eq_;
+  bool warm_started_ = false;
   int q_ = 0;
   double objective_ = 0;
   int iterations_ = 0;
