@@ -12,8 +12,10 @@ target_link_libraries(bench_lcm_codec PRIVATE mc_lcmtypes benchmark::benchmark)
 mc_benchmark(gbench $<TARGET_FILE:bench_lcm_codec>)
 mc_benchmark(lines env LCM_PEER=$<TARGET_FILE:lcm_peer> bash ${CMAKE_CURRENT_SOURCE_DIR}/udp_depth_latency.sh)
 
+# DART 6.12 (libdart-dev, libdart-utils-urdf-dev): the kinematics peer with its own CoM Jacobian
+find_package(DART 6.12 REQUIRED COMPONENTS utils-urdf CONFIG)
 add_executable(bench_kinematics bench_kinematics.cpp)
-target_link_libraries(bench_kinematics PRIVATE mc_model mc_kdl_tree benchmark::benchmark)
+target_link_libraries(bench_kinematics PRIVATE mc_model mc_kdl_tree dart dart-utils-urdf benchmark::benchmark)
 target_compile_definitions(bench_kinematics PRIVATE MC_CONFIG_DIR="${MC_CONFIG_DIR}")
 mc_benchmark(gbench $<TARGET_FILE:bench_kinematics>)
 

@@ -1,7 +1,8 @@
 // Stance IK (Sec. V-B) over 200 random reachable stances on the paper's stairs: feet on the
 // ground or a step (the second foot on the same or the next surface), randomly shifted and
 // turned, half of them with the left hand on the rail; every constraint of Sec. V-A on,
-// collisions included. BENCH: median and p95 time, success rate.
+// collisions included. BENCH: median and p95 time, success rate; and the same stances with the
+// force distribution's QP started cold at every evaluation (the warm start's effect).
 #include <algorithm>
 #include <chrono>
 #include <cstdio>
@@ -13,7 +14,13 @@
 #include "mc/stance/hierarchical_ik.hpp"
 #include "scene.hpp"
 
-int main() {
+namespace {
+
+struct Figures {
+  double median = 0, p95 = 0, success = 0;
+};
+
+Figures run(bool warm_start) {
   using Clock = std::chrono::steady_clock;
   const mc::Model m = mc::load_urdf_file(std::string(MC_CONFIG_DIR) + "/robots/toro/toro.urdf");
   mc::Data d(m);
@@ -32,6 +39,7 @@ int main() {
   std::uniform_real_distribution<double> u(-1, 1);
   mc::StanceOptions o;
   o.singular_joints = {"l_knee", "r_knee"};
+  o.force.warm_start = warm_start;
   mc::StanceSolver solver(m, o);
   std::vector<mc::Obstacle> obstacles;
   for (const auto& sh : mc::load_scene(std::string(MC_CONFIG_DIR) + "/scenes/stairs_paper.yaml").shapes) {
@@ -76,8 +84,18 @@ int main() {
       std::fprintf(stderr, "%d: %s (restarts %d)\n", i, r.message.c_str(), r.restarts);
   }
   std::sort(ms.begin(), ms.end());
-  std::printf("BENCH stance_ik_stairs_median %.3f ms\n", ms[n / 2]);
-  std::printf("BENCH stance_ik_stairs_p95 %.3f ms\n", ms[n * 95 / 100]);
-  std::printf("BENCH stance_ik_stairs_success %.1f %%\n", 100.0 * ok / n);
+  return {ms[n / 2], ms[n * 95 / 100], 100.0 * ok / n};
+}
+
+}  // namespace
+
+int main() {
+  const Figures warm = run(true), cold = run(false);
+  std::printf("BENCH stance_ik_stairs_median %.3f ms\n", warm.median);
+  std::printf("BENCH stance_ik_stairs_p95 %.3f ms\n", warm.p95);
+  std::printf("BENCH stance_ik_stairs_success %.1f %%\n", warm.success);
+  std::printf("BENCH stance_ik_stairs_median_cold_qp %.3f ms\n", cold.median);
+  std::printf("BENCH stance_ik_stairs_success_cold_qp %.1f %%\n", cold.success);
+  std::printf("BENCH stance_ik_qp_warm_start_speedup %.2f x\n", cold.median / warm.median);
   return 0;
 }

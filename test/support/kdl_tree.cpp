@@ -42,7 +42,7 @@ void add_children(const urdf::ModelInterface& m, const urdf::Link& link, KDL::Tr
 KdlRobot kdl_from_urdf_file(const std::string& path) {
   const urdf::ModelInterfaceSharedPtr m = urdf::parseURDFFile(path);
   if (!m) throw std::runtime_error("cannot parse " + path);
-  KdlRobot r{KDL::Tree(m->getRoot()->name), m->getRoot()->name, {}};
+  KdlRobot r{KDL::Tree(m->getRoot()->name), m->getRoot()->name, {}, inertia(*m->getRoot())};
   add_children(*m, *m->getRoot(), r.tree);
   for (const auto& [name, element] : r.tree.getSegments()) {
     const KDL::Joint& j = GetTreeElementSegment(element).getJoint();

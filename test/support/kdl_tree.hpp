@@ -12,6 +12,7 @@ struct KdlRobot {
   KDL::Tree tree;
   std::string root;
   std::map<std::string, unsigned> q_index;  // movable joint name -> index into KDL's joint array
+  KDL::RigidBodyInertia root_inertia;       // of the root link, which a KDL::Tree has no segment for
 };
 
 KdlRobot kdl_from_urdf_file(const std::string& path);
