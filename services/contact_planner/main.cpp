@@ -167,6 +167,9 @@ struct Planner {
     job.task =
         mc::make_plan_task(*model, *checker, scene, mc::convert::to_state(*model, state->get()), r, task_dir, feet);
     if (!job.task.error.empty()) return refuse(r, job.task.error);
+    if (job.task.sequence.size() < 2)
+      return refuse(r, std::to_string(job.task.sequence.size()) +
+                           " contact set(s): a plan needs at least two (one set has no transition to plan)");
     job.options = options;
     job.options.stance.seed = job.options.path.seed = static_cast<uint64_t>(r.seed);
     if (r.time_limit > 0) job.options.time_limit = std::min(r.time_limit, max_time_limit);
@@ -189,7 +192,15 @@ struct Planner {
     };
     const Job* job = &current;
     running = std::async(std::launch::async, [job, o] {
-      return mc::plan_sequence(*job->model, job->checker.get(), job->task.sequence, job->task.start, o);
+      // whatever the planner throws is this request's failure, answered like any other
+      try {
+        return mc::plan_sequence(*job->model, job->checker.get(), job->task.sequence, job->task.start, o);
+      } catch (const std::exception& e) {
+        mc::SequencePlan failed;
+        failed.sequence = job->task.sequence;
+        failed.message = std::string("internal error: ") + e.what();
+        return failed;
+      }
     });
   }
 
@@ -204,12 +215,18 @@ struct Planner {
     }
     if (!running.valid() || running.wait_for(std::chrono::seconds(0)) != std::future_status::ready) return;
     const mc::SequencePlan plan = running.get();
-    mc::whole_body_plan_t msg = mc::convert::to_msg(*current.model, plan);
+    mc::whole_body_plan_t msg;
+    try {
+      msg = mc::convert::to_msg(*current.model, plan);
+    } catch (const std::exception& e) {
+      msg = answer(current.request, mc::whole_body_plan_t::FAILED, std::string("internal error: ") + e.what());
+    }
+    const bool ok = plan.ok && msg.status == mc::whole_body_plan_t::OK;
     msg.utime = mc::rt::wall_utime();
     msg.request_id = current.request.request_id;
     msg.model_hash = current.model_hash;
     const std::string id = "request " + std::to_string(current.request.request_id);
-    if (plan.ok) {
+    if (ok) {
       char buf[160];
       std::snprintf(buf, sizeof(buf), "%s planned: %d waypoints, %.2f s of motion, in %.2f s", id.c_str(),
                     msg.num_waypoints, plan.duration, plan.planning_time);
@@ -217,7 +234,7 @@ struct Planner {
       svc.log().info(buf);
     } else {
       if (plan.message.find("out of time") != std::string::npos) msg.status = mc::whole_body_plan_t::TIMEOUT;
-      svc.report(id + " failed: " + plan.message);
+      svc.report(id + " failed: " + (plan.ok ? msg.message : plan.message));
     }
     svc.publish(mc::channels::WHOLE_BODY_PLAN, msg);
     start_next();

@@ -229,7 +229,7 @@ TEST(ContactPlannerUdp, InfeasibleRequestsFailWithTheReasonInBoundedTime) {
     slope.push_back(c);
   }
   mc::contact_plan_request_t slip = request(12, mc::contact_plan_request_t::FROM_SEQUENCE);
-  slip.sequence = mc::convert::to_msg(mc::ContactSequence{slope});
+  slip.sequence = mc::convert::to_msg(mc::ContactSequence{slope, mc::ContactSet{slope[0]}});
   slip.time_limit = 20;
   const mc::whole_body_plan_t c = client.request(slip, 60, &seconds);
   ASSERT_EQ(c.request_id, 12) << "no answer";
@@ -251,6 +251,12 @@ TEST(ContactPlannerUdp, InfeasibleRequestsFailWithTheReasonInBoundedTime) {
   const mc::whole_body_plan_t e = client.request(jump, 10);
   EXPECT_EQ(e.status, mc::whole_body_plan_t::INVALID_REQUEST) << e.message;
   EXPECT_NE(e.message.find("invalid sequence"), std::string::npos) << e.message;
+  // one contact set: nothing to plan (it once reached the timing and ended the planner)
+  mc::contact_plan_request_t one = request(16, mc::contact_plan_request_t::FROM_SEQUENCE);
+  one.sequence = mc::convert::to_msg(mc::ContactSequence{slope});
+  const mc::whole_body_plan_t h = client.request(one, 10);
+  EXPECT_EQ(h.status, mc::whole_body_plan_t::INVALID_REQUEST) << h.message;
+  EXPECT_NE(h.message.find("a plan needs at least two"), std::string::npos) << h.message;
   // a scene without a task file
   const mc::whole_body_plan_t g = client.request(request(15, mc::contact_plan_request_t::FROM_SCENE), 10);
   EXPECT_EQ(g.status, mc::whole_body_plan_t::INVALID_REQUEST) << g.message;

@@ -178,4 +178,35 @@ TEST(Service, CommonFlags) {
   EXPECT_TRUE(help);
 }
 
+// lcm-gen 1.3.1 does not resize an array whose new length is 0: a subscription that decoded
+// into its last message kept the old elements (channel_monitor then rejected whole_body_ctrl's
+// own CONTROLLER_STATUS). For every type: a maximal message, then an empty one, through one
+// subscription: the second arrives equal to a fresh decode of its bytes.
+TEST(Service, EveryTypeDecodesAnEmptyMessageAfterAFullOneAsFresh) {
+  int types = 0;
+  mc::msg::for_each_type([&](auto tag, const char* name) {
+    using T = typename decltype(tag)::type;
+    SCOPED_TRACE(name);
+    ++types;
+    Service svc{{"test_service", "memq://", ""}, mc::rt::Config()};
+    std::vector<T> received;
+    svc.subscribe<T>("TYPE_UNDER_TEST", [&](const T& m, const mc::rt::Received&) { received.push_back(m); });
+    for (auto size : {mc::msg::Filler::Size::kRandom, mc::msg::Filler::Size::kEmpty}) {
+      mc::msg::Filler f(5, size);
+      T m{};
+      mc::msg::fill(m, f);
+      std::vector<uint8_t> b(static_cast<size_t>(m.getEncodedSize()));
+      m.encode(b.data(), 0, static_cast<int>(b.size()));
+      svc.lcm().publish("TYPE_UNDER_TEST", b.data(), static_cast<unsigned>(b.size()));
+    }
+    ASSERT_TRUE(svc.spin_until([&] { return received.size() == 2; }, 2.0)) << svc.counters().rejected << " rejected";
+    mc::msg::Filler f(5, mc::msg::Filler::Size::kEmpty);
+    T fresh{};
+    mc::msg::fill(fresh, f);
+    std::string diff;
+    EXPECT_TRUE(mc::msg::equal(fresh, received[1], diff)) << "differs at " << diff;
+  });
+  EXPECT_EQ(types, 26);
+}
+
 }  // namespace

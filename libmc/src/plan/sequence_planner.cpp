@@ -137,8 +137,9 @@ SequencePlan plan_all_transitions(const Model& model, CollisionChecker* checker,
                                   Clock::time_point t0) {
   SequencePlan plan;
   plan.sequence = sequence;
-  if (sequence.empty()) {
-    plan.message = "empty contact sequence";
+  if (sequence.size() < 2) {
+    plan.message = sequence.empty() ? "empty contact sequence"
+                                    : "a contact sequence of one set has no transition to plan (at least two sets)";
     return plan;
   }
   if (const std::string bad = check_sequence(sequence); !bad.empty()) {

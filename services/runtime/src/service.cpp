@@ -194,7 +194,11 @@ void Service::run_due_timers() {
     // Keep the phase; skip missed periods instead of firing a burst.
     do timers_[i].next += timers_[i].period;
     while (timers_[i].next <= now);
-    timers_[i].fn();  // may add timers: index, not iterator
+    try {
+      timers_[i].fn();                   // may add timers: index, not iterator
+    } catch (const std::exception& e) {  // a failing timer is reported, never the end of the service
+      set_state(State::kError, std::string("timer failed: ") + e.what());
+    }
   }
   if (status_pending_ && now - last_immediate_status_ >= kMinStatusInterval) publish_status(true);
 }

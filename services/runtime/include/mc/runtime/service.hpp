@@ -199,6 +199,9 @@ struct Service::TypedSubscription : Service::Subscription {
     std::string err;
     if (!mc::msg::wire_check(mc::msg::Tag<T>{}, data, size, err)) return svc->reject(meta.channel, "malformed: " + err);
     try {
+      // A fresh object for every message: lcm-gen 1.3.1 does not resize an array whose new
+      // length is 0, so decoding into the last message would keep its elements.
+      msg = T{};
       if (msg.decode(data, 0, static_cast<int>(size)) != static_cast<int>(size))
         return svc->reject(meta.channel, "malformed: LCM decode failed");
     } catch (const std::exception& e) {
