@@ -6,7 +6,8 @@ add_library(mc_model
   src/model/model.cpp
   src/model/urdf_loader.cpp
   src/model/kinematics.cpp
-  src/model/com_coordinates.cpp)
+  src/model/com_coordinates.cpp
+  src/model/plausibility.cpp)
 target_include_directories(mc_model PUBLIC include)
 target_link_libraries(mc_model PUBLIC Eigen3::Eigen PRIVATE urdfdom::urdfdom_model tinyxml console_bridge)
 

@@ -47,7 +47,7 @@ add_test(NAME tools.bench_parser COMMAND python3 ${CMAKE_CURRENT_SOURCE_DIR}/scr
 set_tests_properties(tools.bench_parser PROPERTIES ENVIRONMENT "MC_ROOT=${PROJECT_SOURCE_DIR}" TIMEOUT 60)
 
 # libmc
-add_executable(test_libmc_model libmc/test_kinematics.cpp libmc/test_urdf_errors.cpp libmc/test_force_distribution.cpp
+add_executable(test_libmc_model libmc/test_kinematics.cpp libmc/test_urdf_errors.cpp libmc/test_force_distribution.cpp libmc/test_plausibility.cpp
   libmc/test_contact_sequence.cpp libmc/test_min_jerk.cpp)
 target_link_libraries(test_libmc_model PRIVATE mc_model mc_force mc_plan GTest::gtest_main)
 target_compile_definitions(test_libmc_model PRIVATE MC_CONFIG_DIR="${MC_CONFIG_DIR}")

@@ -1,5 +1,7 @@
 #include "model_file.hpp"
 
+#include "mc/model/urdf_loader.hpp"
+
 #include <cstdio>
 #include <fstream>
 #include <regex>
@@ -38,6 +40,13 @@ RobotModelFile read_robot_model(const std::string& path) {
   if (!std::regex_search(m.urdf, match, robot_tag))
     throw std::runtime_error(path + ": no <robot name=\"...\"> element: not a URDF");
   m.robot_name = match[1];
+  // Never publish a model the consumers cannot load: libmc's own loader reads it first and
+  // names what is wrong (a joint naming a missing link, a bad limit, no mass).
+  try {
+    load_urdf_string(m.urdf, path);
+  } catch (const std::exception& e) {
+    throw std::runtime_error(path + ": not a usable robot model: " + e.what());
+  }
   m.content_hash = hex64(fnv1a64(m.urdf));
   return m;
 }

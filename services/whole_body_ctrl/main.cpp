@@ -10,6 +10,7 @@
 #include "mc/convert/plan.hpp"
 #include "mc/convert/robot_state.hpp"
 #include "mc/joint_command_t.hpp"
+#include "mc/model/plausibility.hpp"
 #include "mc/model/urdf_loader.hpp"
 #include "mc/robot_model_t.hpp"
 #include "mc/runtime/service.hpp"
@@ -36,6 +37,11 @@ mc::rt::ConfigSchema schema() {
   s.add("max_qp_residual", 5.0, "[N] residual of eq. (26) beyond this -> HOLD", 0.0);
   s.add("max_plan_start_error", 0.03, "[m] a plan must start within this of the CoM", 1e-4);
   s.add("plan_blend_time", 2.0, "[s] from the current posture to a plan's first waypoint", 0.0, 60.0);
+  s.add("fall.max_tilt", 1.0, "[rad] base tilt from the vertical beyond this -> FALLEN", 0.05, 3.2);
+  s.add("fall.min_com_height_ratio", 0.5, "CoM over the lowest sole below this share of the stance's -> FALLEN", 0.0,
+        1.0);
+  s.add("plausible.max_base_distance", 1000.0, "[m] a state whose base is farther from the origin is refused", 1.0);
+  s.add("plausible.velocity_factor", 10.0, "a joint velocity beyond this times its URDF limit is refused", 1.0);
   s.add("follow_plans", true, "execute WHOLE_BODY_PLANs (false: balance only, plans are ignored)");
   s.add("status_every", int64_t{10}, "CONTROLLER_STATUS every N ticks", 1.0, 100000.0);
   return s;
@@ -48,6 +54,7 @@ int8_t to_status_mode(mc::ControlMode m) {
     case mc::ControlMode::kFollowing: return Status::FOLLOWING;
     case mc::ControlMode::kHold: return Status::HOLD;
     case mc::ControlMode::kDamping: return Status::DAMPING;
+    case mc::ControlMode::kFallen: return Status::FALLEN;
   }
   return Status::ERROR;
 }
@@ -56,6 +63,7 @@ struct Controller {
   Service& svc;
   mc::SupervisorConfig config;
   std::string grasp_target;
+  mc::PlausibilityLimits plausible;
   int status_every = 10;
   bool follow_plans = true;
   std::shared_ptr<const mc::Model> model;
@@ -92,7 +100,9 @@ struct Controller {
   void report_mode() {
     if (!supervisor->take_change()) return;
     const mc::ControlMode m = supervisor->mode();
-    if (m == mc::ControlMode::kHold || m == mc::ControlMode::kDamping)
+    if (m == mc::ControlMode::kFallen)
+      svc.set_state(Service::State::kError, supervisor->message());
+    else if (m == mc::ControlMode::kHold || m == mc::ControlMode::kDamping)
       svc.report(supervisor->message());
     else
       svc.set_state(Service::State::kOk, supervisor->message());
@@ -104,6 +114,9 @@ struct Controller {
     if (const std::string err = mc::convert::check_joints(*model, m); !err.empty())
       return svc.report("EST_ROBOT_STATE refused: " + err);
     const mc::convert::RobotState s = mc::convert::to_state(*model, m);
+    // never act on a state no robot can be in (a corrupted message, a simulation that diverged)
+    if (const std::string err = mc::implausible_state(*model, s.config, s.nu, plausible); !err.empty())
+      return svc.report("EST_ROBOT_STATE refused: " + err);
     const mc::ControlTick& out = supervisor->tick(static_cast<double>(m.utime) * 1e-6, s.config, s.nu);
     report_mode();
     for (const auto& e : out.events) {
@@ -180,6 +193,10 @@ int run(Service& svc) {
   sc.max_qp_residual = cfg.get<double>("max_qp_residual");
   sc.max_plan_start_error = cfg.get<double>("max_plan_start_error");
   sc.plan_blend_time = cfg.get<double>("plan_blend_time");
+  sc.max_tilt = cfg.get<double>("fall.max_tilt");
+  sc.min_com_height_ratio = cfg.get<double>("fall.min_com_height_ratio");
+  c.plausible.max_base_distance = cfg.get<double>("plausible.max_base_distance");
+  c.plausible.velocity_factor = cfg.get<double>("plausible.velocity_factor");
   c.grasp_target = cfg.get<std::string>("grasp_target");
   c.status_every = static_cast<int>(cfg.get<int64_t>("status_every"));
   c.follow_plans = cfg.get<bool>("follow_plans");

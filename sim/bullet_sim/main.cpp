@@ -8,6 +8,7 @@
 
 #include "mc/joint_command_t.hpp"
 #include "mc/model/kinematics.hpp"
+#include "mc/model/plausibility.hpp"
 #include "mc/model/urdf_loader.hpp"
 #include "mc/robot_state_t.hpp"
 #include "mc/runtime/service.hpp"
@@ -26,6 +27,8 @@ mc::rt::ConfigSchema schema() {
   s.add("mode", std::string("realtime"), "realtime or lockstep");
   s.add("timestep", 0.001, "physics step [s]", 1e-5, 0.01);
   s.add("state_rate", 1000.0, "EST_ROBOT_STATE rate [Hz] (at most 1/timestep)", 1.0, 100000.0);
+  s.add("divergence.max_base_distance", 1000.0, "[m] the base farther from the origin: diverged, stopped", 1.0);
+  s.add("divergence.velocity_factor", 10.0, "a joint faster than this times its URDF limit: diverged", 1.0);
   s.add("solver_iterations", int64_t{100}, "contact solver iterations at most", 1.0, 10000.0);
   s.add("solver_residual", 1e-6, "the solver stops early below this squared velocity residual", 0.0);
   s.add("solver_sor", 1.0, "over-relaxation of the Gauss-Seidel contact solver", 0.1, 1.9);
@@ -64,6 +67,8 @@ struct Sim {
   mc::Data data;
   bool lockstep = false;
   bool paused = false;
+  bool diverged = false;  // the physics produced an implausible state: nothing runs until a RESET
+  mc::PlausibilityLimits plausible;
   int state_every = 1;
   int64_t tick = 0;
   // latest command, by joint index
@@ -105,11 +110,20 @@ struct Sim {
   }
 
   void advance(int ticks) {
-    for (int i = 0; i < ticks; ++i) {
+    for (int i = 0; i < ticks && !diverged; ++i) {
       const mc::SimState s = world->state();
       const int clamped = world->set_joint_torques(torques(s));
       world->step();
       ++tick;
+      // a state no robot can be in is the physics diverging: reported, never published
+      if (const std::string why = mc::implausible_state(model, world->state().config, world->state().nu, plausible);
+          !why.empty()) {
+        diverged = true;
+        char at[64];
+        std::snprintf(at, sizeof(at), "simulation diverged at t = %.3f s: ", world->time());
+        svc.set_state(Service::State::kError, at + why + "; stopped until a RESET");
+        return;
+      }
       if (clamped) {
         clamped_total += clamped;
         if (world->time() - last_clamp_report > 1.0) {
@@ -240,6 +254,7 @@ struct Sim {
           world->reset(cfg);
         }
         tick = 0;
+        diverged = false;
         zero_command();
         last_command_time = 0;  // a fresh timeout window
         svc.set_state(Service::State::kOk, "reset");
@@ -310,6 +325,8 @@ int run(Service& svc) {
   sc.grasp_frames = cfg.get<std::vector<std::string>>("grasp_frames");
   sim.world = std::make_unique<mc::SimWorld>(sim.model, sim.scene, sc);
   sim.lockstep = mode == "lockstep";
+  sim.plausible.max_base_distance = cfg.get<double>("divergence.max_base_distance");
+  sim.plausible.velocity_factor = cfg.get<double>("divergence.velocity_factor");
   sim.state_every = std::max(1, static_cast<int>(std::lround(1.0 / (cfg.get<double>("state_rate") * sc.timestep))));
   sim.timeout = cfg.get<double>("command_timeout");
   sim.damp_on_timeout = behaviour == "damp";

@@ -132,6 +132,38 @@ TEST(Supervisor, DropsThePlanWhenStateTimeGoesBack) {
   EXPECT_EQ(s.changes.back(), "state time went back (a reset): balancing on 2 feet");
 }
 
+// A push far beyond what the robot can absorb (1500 N for 0.2 s at the hip, 300 N s against a
+// capture-point bound of about 24 N s): it falls, and the supervisor notices before the pelvis
+// is down, commands joint damping only, refuses plans, and balances again after a reset.
+TEST(Supervisor, NoticesAFallDampsAndRefusesPlansUntilAReset) {
+  SupervisedLoop s("flat");
+  ASSERT_TRUE(s.run(500));
+  s.loop.sim.push(0, Vec3(1500, 0, 0), Vec3::Zero(), 0.2);
+  int ticks = 0;
+  while (s.supervisor.mode() != ControlMode::kFallen && ticks < 3000) s.tick(), ++ticks;
+  ASSERT_EQ(s.supervisor.mode(), ControlMode::kFallen) << s.supervisor.message();
+  EXPECT_TRUE(contains(s.changes.back(), "fallen: ")) << s.changes.back();
+  EXPECT_TRUE(contains(s.changes.back(), "joint damping until a reset")) << s.changes.back();
+  const ControlTick& t = s.tick();
+  EXPECT_EQ(t.output, nullptr);
+  EXPECT_EQ(t.tau, Eigen::VectorXd(-5.0 * s.seen.nu.tail(s.loop.model.nq())));
+  SequencePlan any;
+  any.waypoints.resize(1);
+  EXPECT_TRUE(contains(s.supervisor.follow(any, 9), "the robot has fallen")) << s.supervisor.follow(any, 9);
+  s.loop.sim.reset();
+  ASSERT_TRUE(s.run(1000));
+  EXPECT_EQ(s.supervisor.mode(), ControlMode::kBalancing) << s.supervisor.message();
+}
+
+// Balancing through a push it can absorb is not a fall.
+TEST(Supervisor, AnAbsorbedPushIsNotAFall) {
+  SupervisedLoop s("flat");
+  ASSERT_TRUE(s.run(500));
+  s.loop.sim.push(0, Vec3(100, 0, 0), Vec3::Zero(), 0.1);  // 10 N s
+  ASSERT_TRUE(s.run(3000));
+  EXPECT_EQ(s.supervisor.mode(), ControlMode::kBalancing) << s.supervisor.message();
+}
+
 TEST(Supervisor, RefusesPlansThatDoNotFitWithTheReason) {
   SupervisedLoop s("stairs_paper");
   const SequencePlan plan = first_step_plan(s.loop);

@@ -42,3 +42,17 @@ done
 ls "$MC_LOG_DIR"/*.lcmlog >/dev/null || fail "mc up --record wrote no LCM log"
 "$MC_TOOL" logdump "$MC_LOG_DIR"/*.lcmlog | grep -q '^ROBOT_MODEL ' || fail "the recording has no ROBOT_MODEL"
 pass "mc down left nothing running; the recording holds ROBOT_MODEL"
+
+# a service that cannot start: mc up says which and exits non-zero
+cat >"$TMP/broken.yaml" <<EOF
+description: one service that starts, one whose config does not exist
+services:
+  - name: model_publisher
+    args: [--config, config/services/model_publisher.yaml]
+  - name: channel_monitor
+    args: [--config, /nonexistent/channel_monitor.yaml]
+EOF
+if "$MC" up "$TMP/broken.yaml" >"$TMP/up2.txt" 2>&1; then fail "mc up exited 0 with a service that cannot start"; fi
+grep -q "these services did not start: channel_monitor" "$TMP/up2.txt" || fail "unclear: $(cat "$TMP/up2.txt")"
+"$MC" down >/dev/null
+pass "mc up names the service that did not start and exits non-zero"

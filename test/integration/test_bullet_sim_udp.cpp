@@ -249,13 +249,47 @@ TEST(BulletSimUdp, BadCommandsAreRejectedWithReasonsAndTheSimKeepsRunning) {
   client.lcm.publish(mc::channels::SIM_COMMAND, &push);
   EXPECT_TRUE(client.says("PUSH refused: no link 'tail'"));
 
-  client.step(100);  // still serving; and no command for 0.1 s of simulated time
-  EXPECT_TRUE(client.wait([&] { return client.last_state.utime == 100000; }));
+  // still serving; and no command for 0.1 s of simulated time (a few ticks at a time: a burst of
+  // 100 states can overflow the socket on a loaded machine and lose the last one)
+  for (int tick = 5; tick <= 100; tick += 5) {
+    client.step(5);
+    EXPECT_TRUE(client.wait([&] { return client.last_state.utime == tick * 1000; })) << client.last_state.utime;
+  }
   EXPECT_TRUE(client.says("no ROBOT_COMMAND for 0.05 s: joints damped")) << [&] {
     std::string all;
     for (const auto& st : client.statuses) all += st.message + "\n";
     return all;
   }();
+  EXPECT_EQ(sim.stop(), 0);
+}
+
+// A state no robot can be in (here a base 5 m out where 2 m is the configured bound, as a base at
+// 5e28 m once was after a fall) is the physics diverging: reported as ERROR and never published;
+// nothing runs until a RESET, after which the simulation serves again.
+TEST(BulletSimUdp, ADivergedStateIsReportedNotPublished) {
+  const std::string url = "udpm://239.255.76.67:7766?ttl=0";
+  Client client(url);
+  SimProcess sim(url, write_config("diverge", "flat", "lockstep", "divergence: {max_base_distance: 2.0}\n"));
+  ASSERT_TRUE(client.wait([&] { return !client.states.empty(); }));
+  mc::sim_command_t reset{};
+  reset.command = mc::sim_command_t::RESET;
+  reset.reset_to_state = true;
+  reset.base_pose.position[0] = 5, reset.base_pose.position[2] = 1;
+  reset.base_pose.orientation[0] = 1;
+  client.lcm.publish(mc::channels::SIM_COMMAND, &reset);
+  ASSERT_TRUE(client.wait([&] { return client.last_state.base_pose.position[0] == 5; }));
+  const size_t published = client.states.size();
+  client.step(10);
+  EXPECT_TRUE(client.says("simulation diverged at t = 0.001 s: the base's distance from the origin"));
+  EXPECT_TRUE(client.says("stopped until a RESET"));
+  client.step(10);
+  client.wait([] { return false; }, 0.3);
+  EXPECT_EQ(client.states.size(), published) << "a diverged state was published";
+  EXPECT_EQ(client.statuses.back().state, mc::service_status_t::ERROR);
+  reset.reset_to_state = false;  // the scene's initial state
+  client.lcm.publish(mc::channels::SIM_COMMAND, &reset);
+  client.step(5);
+  EXPECT_TRUE(client.wait([&] { return client.last_state.utime == 5000; })) << client.last_state.utime;
   EXPECT_EQ(sim.stop(), 0);
 }
 

@@ -103,4 +103,19 @@ TEST(Config, ReadingAnUndeclaredKeyOrWrongTypeThrows) {
   EXPECT_THROW(c.get<std::string>("rate"), ConfigError);
 }
 
+TEST(Config, DuplicateKeysAreErrors) {
+  EXPECT_EQ(error_of("rate: 2\ncount: 1\nrate: 3\n"), "test.yaml: duplicate key 'rate' at line 3");
+  EXPECT_EQ(error_of("physics:\n  timestep: 0.002\n  timestep: 0.003\n"),
+            "test.yaml: duplicate key 'physics.timestep' at line 3");
+}
+
+TEST(Config, ADirectoryIsNotAConfigFile) {
+  try {
+    mc::rt::load_config(schema(), "/tmp");
+    ADD_FAILURE() << "a directory was read as an empty config";
+  } catch (const ConfigError& e) {
+    EXPECT_EQ(std::string(e.what()), "/tmp: a directory, not a config file");
+  }
+}
+
 }  // namespace

@@ -176,6 +176,15 @@ TEST(Service, CommonFlags) {
   const char* argv4[] = {"svc", "--help"};
   mc::rt::parse_options(info, 2, const_cast<char**>(argv4), help);
   EXPECT_TRUE(help);
+  // a 10 000-character name made every heartbeat oversized: the service vanished from `mc status`
+  const std::string long_name(10000, 'x');
+  const char* argv5[] = {"svc", "--name", long_name.c_str()};
+  try {
+    mc::rt::parse_options(info, 3, const_cast<char**>(argv5), help);
+    ADD_FAILURE() << "a 10000-character name was accepted";
+  } catch (const std::invalid_argument& e) {
+    EXPECT_NE(std::string(e.what()).find("at most 64 characters"), std::string::npos) << e.what();
+  }
 }
 
 // lcm-gen 1.3.1 does not resize an array whose new length is 0: a subscription that decoded

@@ -48,4 +48,18 @@ TEST(ModelFile, ClearErrors) {
   std::remove(not_urdf.c_str());
 }
 
+// A URDF whose joint names a link that does not exist was published; consumers then failed one
+// by one. The publisher refuses it, naming the problem.
+TEST(ModelFile, RefusesAModelItsConsumersCannotLoad) {
+  const auto broken = write_temp(R"(<robot name="broken">
+  <link name="base"><inertial><mass value="1"/><inertia ixx="1" iyy="1" izz="1" ixy="0" ixz="0" iyz="0"/></inertial></link>
+  <joint name="knee" type="revolute"><parent link="base"/><child link="shin"/><axis xyz="0 1 0"/>
+    <limit lower="-1" upper="1" effort="10" velocity="1"/></joint>
+</robot>)");
+  const std::string err = error_of(broken);
+  EXPECT_NE(err.find(broken + ": not a usable robot model: "), std::string::npos) << err;
+  EXPECT_NE(err.find("shin"), std::string::npos) << err;
+  std::remove(broken.c_str());
+}
+
 }  // namespace

@@ -1,5 +1,9 @@
 #include "mc/control/supervisor.hpp"
 
+#include <algorithm>
+#include <cmath>
+#include <limits>
+
 #include <cstdio>
 
 namespace mc {
@@ -21,6 +25,7 @@ const char* to_string(ControlMode mode) {
     case ControlMode::kFollowing: return "following";
     case ControlMode::kHold: return "hold";
     case ControlMode::kDamping: return "damping";
+    case ControlMode::kFallen: return "fallen";
   }
   return "?";
 }
@@ -46,6 +51,7 @@ void Supervisor::set_mode(ControlMode mode, const std::string& why) {
 
 std::string Supervisor::follow(const SequencePlan& plan, int64_t id) {
   const std::string name = "plan " + std::to_string(id) + " refused: ";
+  if (mode_ == ControlMode::kFallen) return name + "the robot has fallen (" + message_ + ")";
   if (!has_stance_) return name + "not balancing yet";
   if (plan.waypoints.empty()) return name + "no waypoints";
   for (const auto& w : plan.waypoints)
@@ -78,6 +84,7 @@ std::string Supervisor::follow(const SequencePlan& plan, int64_t id) {
 
 void Supervisor::take_stance(const Configuration& config) {
   const ComConfiguration y = to_com_configuration(model_, data_, config);
+  stance_com_height_ = y.com.z() - lowest_sole(data_);
   stance_ = BalanceReference{};
   stance_.com = y.com, stance_.hip_rotation = y.base_rotation, stance_.q = y.q;
   for (const auto& f : config_.feet) {
@@ -90,6 +97,23 @@ void Supervisor::take_stance(const Configuration& config) {
     stance_.balancing.push_back(b);
   }
   has_stance_ = true;
+}
+
+double Supervisor::lowest_sole(const Data& data) const {
+  double z = std::numeric_limits<double>::infinity();
+  for (const auto& f : config_.feet) z = std::min(z, frame_pose(model_, data, model_.frame(f)).p.z());
+  return z;
+}
+
+std::string Supervisor::fallen(const Data& data) const {
+  const double tilt = std::acos(std::clamp(data.body[0].R(2, 2), -1.0, 1.0));
+  if (tilt > config_.max_tilt)
+    return "the base is tilted " + fmt("%.2f", tilt) + " rad (at most " + fmt("%.2f", config_.max_tilt) + ")";
+  const double height = data.com.z() - lowest_sole(data);
+  if (height < config_.min_com_height_ratio * stance_com_height_)
+    return "the CoM is " + fmt("%.3f", height) + " m over the lowest sole (the stance had " +
+           fmt("%.3f", stance_com_height_) + " m)";
+  return "";
 }
 
 void Supervisor::check_tracking(const BalanceOutput& out) {
@@ -116,6 +140,11 @@ const ControlTick& Supervisor::tick(double time, const Configuration& config, co
   if (gap < 0) {  // the state's clock went back (a simulator reset): start over
     has_stance_ = false;
     follower_.reset();
+    if (mode_ == ControlMode::kFallen) mode_ = ControlMode::kIdle;
+  }
+  if (mode_ == ControlMode::kFallen) {  // until a reset: joint damping only
+    tick_.tau = -config_.damping * nu.tail(model_.nq());
+    return tick_;
   }
   if (gap > config_.max_state_age) {
     std::string what;
@@ -150,6 +179,13 @@ const ControlTick& Supervisor::tick(double time, const Configuration& config, co
     tick_.phase = s.phase, tick_.contact_set = s.contact_set;
   }
   const BalanceOutput& out = controller_.compute(config, nu, *tick_.reference);
+  if (const std::string why = fallen(controller_.data()); !why.empty()) {
+    follower_.reset();
+    set_mode(ControlMode::kFallen, "fallen: " + why + "; joint damping until a reset");
+    tick_.reference = nullptr;
+    tick_.tau = -config_.damping * nu.tail(model_.nq());
+    return tick_;
+  }
   tick_.output = &out;
   tick_.tau = out.tau;
   if (follower_ && !follower_->holding()) check_tracking(out);

@@ -1,5 +1,8 @@
 #include "mc/runtime/config.hpp"
 
+#include <filesystem>
+#include <set>
+
 #include <yaml-cpp/yaml.h>
 
 #include <algorithm>
@@ -208,11 +211,14 @@ Config parse_config(const ConfigSchema& schema, const std::string& yaml_text, co
 
   // Depth-first over nested maps; dotted keys address leaves.
   std::vector<std::pair<std::string, YAML::Node>> stack{{"", root}};
+  std::set<std::string> seen;  // YAML says map keys are unique; yaml-cpp keeps both of a duplicate
   while (!stack.empty()) {
     auto [prefix, node] = stack.back();
     stack.pop_back();
     for (const auto& kv : node) {
       const std::string key = (prefix.empty() ? "" : prefix + ".") + kv.first.as<std::string>();
+      if (!seen.insert(key).second)
+        throw ConfigError(where + "duplicate key '" + key + "' at line " + std::to_string(kv.first.Mark().line + 1));
       if (const ConfigKey* k = schema.find(key)) {
         for (auto& e : config.entries_)
           if (e.key == key) e.value = convert(*k, kv.second, where), e.from_file = true;
@@ -227,6 +233,8 @@ Config parse_config(const ConfigSchema& schema, const std::string& yaml_text, co
 }
 
 Config load_config(const ConfigSchema& schema, const std::string& file) {
+  std::error_code ec;
+  if (std::filesystem::is_directory(file, ec)) throw ConfigError(file + ": a directory, not a config file");
   std::ifstream in(file);
   if (!in) throw ConfigError(file + ": cannot open the config file");
   std::stringstream text;

@@ -56,6 +56,7 @@ std::string usage(const ServiceInfo& info) {
 }
 
 constexpr auto kMinStatusInterval = std::chrono::milliseconds(50);  // at most 20 immediate reports/s
+constexpr size_t kMaxNameLength = 64;                               // of an instance name (--name)
 
 }  // namespace
 
@@ -89,6 +90,10 @@ ServiceOptions parse_options(const ServiceInfo& info, int argc, char** argv, boo
     } else if (arg == "--name") {
       o.name = take();
       if (o.name.empty()) throw std::invalid_argument("--name must not be empty");
+      // it goes into every heartbeat: a name that does not fit one hides the service
+      if (o.name.size() > kMaxNameLength)
+        throw std::invalid_argument("--name: at most " + std::to_string(kMaxNameLength) + " characters (got " +
+                                    std::to_string(o.name.size()) + ")");
     } else {
       throw std::invalid_argument("unknown argument '" + arg + "'");
     }

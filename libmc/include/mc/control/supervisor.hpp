@@ -7,6 +7,9 @@
 //              max_qp_residual, or the CoM or an interaction end effector is off by more than
 //              its bound. The robot balances on the contacts of that instant; a new plan may
 //              take over.
+//   FALLEN     the base tilted beyond max_tilt, or the CoM sank below min_com_height_ratio of its
+//              height over the soles when the stance was taken: joint damping only, plans
+//              refused, until the state's clock goes back (a reset) and the stance is taken again
 //   DAMPING    a state arrived more than max_state_age after the previous one: joint damping
 //              only, for that tick. After a gap beyond max_outage a plan is held (HOLD), and
 //              without one the stance is taken again where the robot is. State time going
@@ -24,7 +27,7 @@
 
 namespace mc {
 
-enum class ControlMode : int8_t { kIdle, kBalancing, kFollowing, kHold, kDamping };
+enum class ControlMode : int8_t { kIdle, kBalancing, kFollowing, kHold, kDamping, kFallen };
 
 struct SupervisorConfig {
   std::vector<std::string> feet{"l_sole", "r_sole"};  // balancing without a plan
@@ -38,6 +41,8 @@ struct SupervisorConfig {
   double max_qp_residual = 5.0;                                              // [N]
   double max_plan_start_error = 0.03;  // [m] CoM of the plan's first waypoint to the robot's
   double plan_blend_time = 2.0;        // [s] see start_from()
+  double max_tilt = 1.0;               // [rad] of the base's z axis from the vertical: fallen
+  double min_com_height_ratio = 0.5;   // CoM over the lowest sole below this share of the stance's: fallen
 };
 
 // What one tick commands.
@@ -74,6 +79,8 @@ class Supervisor {
   void set_mode(ControlMode mode, const std::string& why);
   void take_stance(const Configuration& config);
   void check_tracking(const BalanceOutput& out);
+  std::string fallen(const Data& data) const;  // why the robot has fallen, "" when it has not
+  double lowest_sole(const Data& data) const;
 
   const Model& model_;
   SupervisorConfig config_;
@@ -83,6 +90,7 @@ class Supervisor {
   int64_t plan_id_ = -1;
   BalanceReference stance_;  // BALANCING reference
   bool has_stance_ = false;
+  double stance_com_height_ = 0;  // [m] CoM over the lowest sole when the stance was taken
   bool has_time_ = false;
   double last_time_ = 0;
   Configuration current_;
