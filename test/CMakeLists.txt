@@ -43,6 +43,11 @@ mc_script_test(tools.process_manager integration/process_manager.sh TIMEOUT 120 
 mc_script_test(tools.cli_and_service_errors integration/cli_errors.sh TIMEOUT 60)
 mc_script_test(tools.spy_starts_with_types integration/spy.sh TIMEOUT 60)
 mc_script_test(style.clang_format integration/style.sh TIMEOUT 60)
+# The fuzz campaign: every service on one group, >= 2000 hostile messages per channel (all 14)
+# and LCM fragments; no crash, no hang (scripts/fuzz.sh; `scripts/mc fuzz --minutes N` for long runs).
+add_test(NAME fuzz.services_survive_hostile_messages
+         COMMAND bash ${PROJECT_SOURCE_DIR}/scripts/fuzz.sh ${PROJECT_BINARY_DIR} --messages 2000 --port 7797 --seed 11)
+set_tests_properties(fuzz.services_survive_hostile_messages PROPERTIES TIMEOUT 180 RUN_SERIAL TRUE)
 add_test(NAME tools.bench_parser COMMAND python3 ${CMAKE_CURRENT_SOURCE_DIR}/scripts/test_bench_parser.py)
 set_tests_properties(tools.bench_parser PROPERTIES ENVIRONMENT "MC_ROOT=${PROJECT_SOURCE_DIR}" TIMEOUT 60)
 

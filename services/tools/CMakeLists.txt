@@ -3,3 +3,6 @@ target_link_libraries(mc_tool PRIVATE mc_lcmtypes)
 
 add_executable(mc_report mc_report.cpp)
 target_link_libraries(mc_report PRIVATE mc_convert)
+
+add_executable(mc_fuzz mc_fuzz.cpp)
+target_link_libraries(mc_fuzz PRIVATE mc_lcmtypes)

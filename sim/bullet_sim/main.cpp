@@ -67,7 +67,9 @@ struct Sim {
   mc::Data data;
   bool lockstep = false;
   bool paused = false;
-  bool diverged = false;  // the physics produced an implausible state: nothing runs until a RESET
+  static constexpr int64_t kStepsAtOnce = 1000;
+  int64_t pending_steps = 0;  // of STEP commands, not yet simulated
+  bool diverged = false;      // the physics produced an implausible state: nothing runs until a RESET
   mc::PlausibilityLimits plausible;
   int state_every = 1;
   int64_t tick = 0;
@@ -133,6 +135,12 @@ struct Sim {
       }
       if (tick % state_every == 0) publish_state();
     }
+  }
+
+  void advance_pending() {
+    const int64_t n = std::min(pending_steps, kStepsAtOnce);
+    pending_steps -= n;
+    advance(static_cast<int>(n));
   }
 
   double gauss(double sigma) { return sigma > 0 ? std::normal_distribution<double>(0, sigma)(rng) : 0.0; }
@@ -255,6 +263,7 @@ struct Sim {
         }
         tick = 0;
         diverged = false;
+        pending_steps = 0;
         zero_command();
         last_command_time = 0;  // a fresh timeout window
         svc.set_state(Service::State::kOk, "reset");
@@ -265,7 +274,10 @@ struct Sim {
       case mc::sim_command_t::RESUME: paused = false; return;
       case mc::sim_command_t::STEP:
         if (!lockstep) return svc.report("STEP refused: the simulator runs in real time (mode: lockstep to step)");
-        advance(c.steps);
+        // at most kStepsAtOnce now; the rest in chunks between messages, so that a STEP of
+        // 1e8 ticks cannot stop the heartbeat or the commands for an hour
+        pending_steps += c.steps;
+        advance_pending();
         return;
       case mc::sim_command_t::PUSH: {
         const int f = model.frame_index(c.link);
@@ -351,7 +363,12 @@ int run(Service& svc) {
   sim.publish_state();
   svc.log().info("simulating " + sim.model.name + " in " + sim.scene.name + " (" + mode + ")");
 
-  if (sim.lockstep) return svc.run();
+  if (sim.lockstep) {
+    svc.every(0.001, [&] {
+      if (sim.pending_steps > 0 && !sim.paused) sim.advance_pending();
+    });
+    return svc.run();
+  }
   // Real time: step whenever the wall clock is ahead of simulated time; catch up at most 20
   // ticks at once so that a stall does not turn into a burst.
   const auto start = mc::rt::Clock::now();

@@ -58,6 +58,9 @@ target_include_directories(bench_climb PRIVATE ${PROJECT_SOURCE_DIR}/test/contro
 target_compile_definitions(bench_climb PRIVATE MC_CONFIG_DIR="${MC_CONFIG_DIR}")
 mc_benchmark(lines $<TARGET_FILE:bench_climb>)
 
+# the fuzz campaign at bench scale: 3600 messages on each of the 14 channels (50 400 and fragments)
+mc_benchmark(lines bash ${PROJECT_SOURCE_DIR}/scripts/fuzz.sh ${PROJECT_BINARY_DIR} --messages 3600 --port 7798)
+
 get_property(manifest GLOBAL PROPERTY MC_BENCH_MANIFEST)
 list(JOIN manifest "\n" manifest)
 file(GENERATE OUTPUT ${PROJECT_BINARY_DIR}/bench/manifest.txt CONTENT "${manifest}\n")
