@@ -48,7 +48,11 @@ mc::rt::ConfigSchema schema() {
         "[m] a moving foot goes through stances with its sole this far above the higher placement; 0: none", 0.0);
   s.add("path.epsilon", 0.05, "[rad] CBiRRT step, eq. (21)", 1e-4, 1.0);
   s.add("path.null_space", true, "project steps into the null space of J_multi, eq. (22)");
-  s.add("path.time_limit", 5.0, "[s] per path", 0.01);
+  s.add("path.time_limit", 5.0, "[s] per path (only with path.first_nodes: 0)", 0.01);
+  s.add("path.first_nodes", int64_t{10000},
+        "CBiRRT nodes of a transition's first attempt, doubling per retry: plans independent of the machine's "
+        "load; 0: a time budget instead (path.time_limit)",
+        0.0, 1e8);
   s.add("retries", int64_t{4}, "new IK seeds per failed transition", 0.0, 100.0);
   s.add("timing.com_velocity", 0.1, "[m/s]", 1e-6);
   s.add("timing.com_acceleration", 0.5, "[m/s^2]", 1e-6);
@@ -275,6 +279,7 @@ int run(Service& svc) {
   o.path.step = cfg.get<double>("path.epsilon");
   o.path.use_null_space = cfg.get<bool>("path.null_space");
   o.path.time_limit = cfg.get<double>("path.time_limit");
+  o.first_path_nodes = static_cast<int>(cfg.get<int64_t>("path.first_nodes"));
   o.retries = static_cast<int>(cfg.get<int64_t>("retries"));
   o.time_limit = cfg.get<double>("time_limit");
   o.com_velocity = cfg.get<double>("timing.com_velocity");

@@ -7,6 +7,7 @@
 #include <chrono>
 #include <fstream>
 #include <functional>
+#include <memory>
 
 #include "child_process.hpp"
 #include "mc/channels.hpp"
@@ -125,6 +126,71 @@ void balance_and_push(const std::string& url, const std::string& scene, const st
 
 TEST(WholeBodyCtrlUdp, BalancesInLockstepAndRecoversFromAPush) {
   balance_and_push("udpm://239.255.76.67:7781?ttl=0", "flat", "lockstep");
+}
+
+// One closed-loop run in lockstep from a RESET with the simulator paused: 1 s of balancing. The
+// raw bytes of the state at t = 1 s. With `record`, lcm-logger records every channel meanwhile.
+std::vector<uint8_t> lockstep_state_at_one_second(const std::string& url, bool record) {
+  Client client(url);
+  std::vector<uint8_t> at_one_second;
+  client.lcm.subscribeFunction<std::vector<uint8_t>*>(
+      mc::channels::EST_ROBOT_STATE,
+      [](const lcm::ReceiveBuffer* rb, const std::string&, std::vector<uint8_t>* out) {
+        mc::robot_state_t s;
+        s.decode(rb->data, 0, static_cast<int>(rb->data_size));
+        const auto* p = static_cast<const uint8_t*>(rb->data);
+        if (s.utime == 1000000) out->assign(p, p + rb->data_size);
+      },
+      &at_one_second);
+  const std::string urdf = std::string(MC_CONFIG_DIR) + "/robots/toro/toro.urdf";
+  const std::string log = "/tmp/mc_wbc_record_" + std::to_string(getpid()) + ".lcmlog";
+  std::unique_ptr<ChildProcess> logger;
+  if (record)
+    logger = std::make_unique<ChildProcess>(
+        std::vector<std::string>{"/usr/bin/lcm-logger", "--lcm-url=" + url, "--quiet", log});
+  ChildProcess ctrl({MC_WHOLE_BODY_CTRL, "--lcm-url", url, "--config", write("ctrl", "status_every: 10\n")});
+  ChildProcess models(
+      {MC_MODEL_PUBLISHER, "--lcm-url", url, "--config", write("models", "urdf: " + urdf + "\nrate: 5\n")});
+  ChildProcess sim({MC_BULLET_SIM, "--lcm-url", url, "--config",
+                    write("sim", "urdf: " + urdf + "\nscene: " + MC_CONFIG_DIR +
+                                     "/scenes/flat.yaml\nmode: lockstep\ncommand_timeout: 1.0\n")});
+  mc::sim_command_t c{};
+  c.base_pose.orientation[0] = 1;
+  c.command = mc::sim_command_t::RESET;
+  bool running = false;
+  for (int attempt = 0; attempt < 20 && !running; ++attempt) {
+    client.lcm.publish(mc::channels::SIM_COMMAND, &c);
+    running = client.wait([&] { return client.statuses > 0; }, 0.5);
+  }
+  EXPECT_TRUE(running) << "the loop did not start";
+  // whatever ran so far ran for however long the wall clock allowed: pause, reset, go
+  for (int8_t command : {mc::sim_command_t::PAUSE, mc::sim_command_t::RESET, mc::sim_command_t::RESUME}) {
+    c.command = command;
+    client.lcm.publish(mc::channels::SIM_COMMAND, &c);
+    client.wait([] { return false; }, 0.3);
+  }
+  c.command = mc::sim_command_t::STEP, c.steps = 1;
+  client.lcm.publish(mc::channels::SIM_COMMAND, &c);
+  EXPECT_TRUE(client.wait([&] { return !at_one_second.empty(); }, 60)) << client.state.utime;
+  EXPECT_EQ(client.status.mode, mc::controller_status_t::BALANCING) << client.status.message;
+  EXPECT_EQ(ctrl.stop(), 0);
+  if (logger) {
+    EXPECT_EQ(logger->stop(), 0);
+    std::ifstream f(log, std::ios::ate | std::ios::binary);
+    EXPECT_GT(static_cast<long>(f.tellg()), 1000000L) << "lcm-logger recorded nothing";
+    std::remove(log.c_str());
+  }
+  return at_one_second;
+}
+
+// Lockstep takes its time from the messages only, so what else runs cannot change a run:
+// recording every channel (a load that once turned a climb into a hold) leaves the state after
+// 1 s of balancing bit-identical.
+TEST(WholeBodyCtrlUdp, LockstepRunsAreIdenticalWithEveryChannelRecorded) {
+  const std::vector<uint8_t> plain = lockstep_state_at_one_second("udpm://239.255.76.67:7784?ttl=0", false);
+  const std::vector<uint8_t> recorded = lockstep_state_at_one_second("udpm://239.255.76.67:7784?ttl=0", true);
+  ASSERT_FALSE(plain.empty());
+  EXPECT_EQ(plain, recorded);
 }
 
 // The same paced by the wall clock, on the paper's stairs scene (commands arrive a tick late).

@@ -3,8 +3,10 @@
 #include <gtest/gtest.h>
 
 #include <algorithm>
+#include <atomic>
 #include <chrono>
 #include <functional>
+#include <thread>
 
 #include "mc/model/kinematics.hpp"
 #include "mc/plan/sequence_planner.hpp"
@@ -109,6 +111,38 @@ TEST(SequencePlanner, SameSeedSamePlan) {
   ASSERT_TRUE(a.ok && b.ok);
   ASSERT_EQ(a.waypoints.size(), b.waypoints.size());
   for (size_t i = 0; i < a.waypoints.size(); ++i) EXPECT_EQ(a.waypoints[i].y.q, b.waypoints[i].y.q);
+}
+
+// The plan is a function of its inputs and seeds, not of the machine's speed: CBiRRT's budget is
+// counted in nodes. The same plan with a time per path a thousand times too short for any path,
+// and with both cores busy with other work.
+TEST(SequencePlanner, NeitherTimeLimitsNorLoadChangeThePlan) {
+  const Model& m = toro();
+  CollisionChecker checker(m, testing::stairs_obstacles(), Configuration::neutral(m));
+  const ContactSequence seq = paper_sequence(2);
+  SequencePlanOptions o;
+  o.stance = testing::toro_stance_options();
+  const SequencePlan a = plan_sequence(m, &checker, seq, testing::crouched_start(m), o);
+  ASSERT_TRUE(a.ok) << a.message;
+  auto same = [&](const SequencePlan& b, const char* what) {
+    ASSERT_TRUE(b.ok) << what << ": " << b.message;
+    ASSERT_EQ(a.waypoints.size(), b.waypoints.size()) << what;
+    for (size_t i = 0; i < a.waypoints.size(); ++i) ASSERT_EQ(a.waypoints[i].y.q, b.waypoints[i].y.q) << what << i;
+  };
+  SequencePlanOptions hurried = o;
+  hurried.first_path_time_limit = 1e-3, hurried.path.time_limit = 1e-3;
+  same(plan_sequence(m, &checker, seq, testing::crouched_start(m), hurried), "per-path time limits of 1 ms");
+  std::atomic<bool> busy{true};
+  std::vector<std::thread> hogs;
+  for (int i = 0; i < 3; ++i)
+    hogs.emplace_back([&] {
+      volatile double x = 1;
+      while (busy) x = x * 1.0000001 + 1e-9;
+    });
+  const SequencePlan loaded = plan_sequence(m, &checker, seq, testing::crouched_start(m), o);
+  busy = false;
+  for (auto& h : hogs) h.join();
+  same(loaded, "with three busy threads on two cores");
 }
 
 // The validator is not a rubber stamp: each kind of broken waypoint is caught.

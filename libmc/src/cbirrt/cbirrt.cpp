@@ -324,14 +324,20 @@ CbirrtResult plan_cbirrt(const Model& model, const std::vector<Contact>& contact
   planner.setProblemDefinition(pdef);
   planner.setup();
   const auto t0 = Clock::now();
-  const ob::PlannerStatus status = planner.solve(ob::timedPlannerTerminationCondition(options.time_limit));
+  const int max_nodes = options.max_nodes;
+  const ob::PlannerTerminationCondition out_of_nodes(
+      [&planner, max_nodes] { return max_nodes > 0 && planner.nodes() - 2 >= max_nodes; });
+  const ob::PlannerStatus status = planner.solve(
+      ob::plannerOrTerminationCondition(ob::timedPlannerTerminationCondition(options.time_limit), out_of_nodes));
   result.planning_time = std::chrono::duration<double>(Clock::now() - t0).count();
   result.nodes = planner.nodes() - 2;
   result.time_per_node = result.nodes > 0 ? result.planning_time / result.nodes : 0;
   result.solved = status == ob::PlannerStatus::EXACT_SOLUTION;
   if (!result.solved) {
-    result.message =
-        "no path within " + std::to_string(options.time_limit) + " s (" + std::to_string(result.nodes) + " nodes)";
+    result.message = max_nodes > 0 && result.nodes >= max_nodes
+                         ? "no path within " + std::to_string(max_nodes) + " nodes"
+                         : "no path within " + std::to_string(options.time_limit) + " s (" +
+                               std::to_string(result.nodes) + " nodes)";
     return result;
   }
   result.path = planner.path;

@@ -137,9 +137,10 @@ const ControlTick& Supervisor::tick(double time, const Configuration& config, co
   tick_.phase = tick_.contact_set = -1;
   const double gap = has_time_ ? time - last_time_ : 0.0;
   has_time_ = true, last_time_ = time;
-  if (gap < 0) {  // the state's clock went back (a simulator reset): start over
+  if (gap < 0) {  // the state's clock went back (a simulator reset): start over, as a fresh supervisor
     has_stance_ = false;
     follower_.reset();
+    controller_.reset();
     if (mode_ == ControlMode::kFallen) mode_ = ControlMode::kIdle;
   }
   if (mode_ == ControlMode::kFallen) {  // until a reset: joint damping only

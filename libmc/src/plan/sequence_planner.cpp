@@ -235,8 +235,13 @@ SequencePlan plan_all_transitions(const Model& model, CollisionChecker* checker,
         at = {{0, points[0]}};
         legs.clear();
         for (size_t s = 0; s + 1 < points.size(); ++s) {
-          po.time_limit = std::min({options.path.time_limit, options.first_path_time_limit * std::pow(2.0, attempt),
-                                    std::max(0.1, options.time_limit - elapsed())});
+          if (options.first_path_nodes > 0) {  // a budget in nodes; only the whole plan's time bounds it
+            po.max_nodes = options.first_path_nodes << std::min(attempt, 16);
+            po.time_limit = std::max(0.1, options.time_limit - elapsed());
+          } else {
+            po.time_limit = std::min({options.path.time_limit, options.first_path_time_limit * std::pow(2.0, attempt),
+                                      std::max(0.1, options.time_limit - elapsed())});
+          }
           CbirrtResult leg = plan_cbirrt(model, chain_set, checker, points[s].q, points[s + 1].q, po);
           if (!leg.solved) return leg;
           legs.push_back(PathLeg{chain_set, po.free_contacts, points[s].q, points[s + 1].q, leg.path.size()});

@@ -34,6 +34,7 @@ struct CbirrtOptions {
   double step = 0.05;                // epsilon of eq. (21) [rad]
   bool use_null_space = true;        // eq. (22)
   double time_limit = 5.0;           // [s]
+  int max_nodes = 0;                 // > 0: also stop after this many nodes (a budget load cannot change)
   uint64_t seed = 1;                 // same seed, same path
   double manifold_tolerance = 1e-5;  // [m, rad] of every path point
   double edge_resolution = 0.05;     // [rad] between the points an edge is validated at (OMPL's delta)

@@ -100,6 +100,10 @@ class BalanceController {
   const BalanceOutput& compute(const Configuration& config, const Eigen::VectorXd& nu, const BalanceReference& ref);
   // Makes the workspace of `ref`'s shape, so that compute() on it does not allocate.
   void prepare(const BalanceReference& ref);
+  // Forgets every warm start: the ticks that follow are those of a fresh controller.
+  void reset() {
+    for (auto& w : workspaces_) w->force.reset_warm_start();
+  }
 
   const BalanceGains& gains() const { return gains_; }
   BalanceGains& gains() { return gains_; }

@@ -75,6 +75,13 @@ class ForceDistribution {
   const ForceDistributionResult& solve(const Vec6& w, const Eigen::VectorXd& desired = {},
                                        const Eigen::VectorXd& tau_offset = {});
 
+  // The next solve starts cold, as the first did (warm starts change answers only to rounding,
+  // but a run that must be bit-identical to another must not inherit an earlier history).
+  void reset_warm_start() {
+    solver_.reset_warm_start();
+    residual_solver_.reset_warm_start();
+  }
+
   // w = m g0 of the quasi-static planner, eqs. (17), (18).
   const ForceDistributionResult& quasi_static();
 

@@ -27,6 +27,11 @@ struct SequencePlanOptions {
   // path.time_limit: a path between two stances takes tens of milliseconds, or, when a stance
   // sits in a pocket of its chain's manifold, is not found in any time; new stances are cheaper.
   double first_path_time_limit = 1.0;
+  // > 0: the budget of a transition's first attempt in CBiRRT nodes instead (doubling with each
+  // retry), and no time limit per path: the plan is then a function of its inputs and seeds
+  // alone, whatever the load of the machine (a run in lockstep, a replay); time_limit still
+  // bounds the whole plan and fails it with that reason. 10 000 nodes take 0.5-1 s here.
+  int first_path_nodes = 10000;
   double time_limit = 30.0;  // [s] for the whole plan
   // min-jerk limits: CoM [m/s, m/s^2], hip [rad/s, rad/s^2], joints, forces [N/s, N/s^2]
   double com_velocity = 0.1, com_acceleration = 0.5;

@@ -60,6 +60,8 @@ class Solver {
   // Indices of the inequality rows active at the solution.
   const std::vector<int>& active_inequalities() const { return active_in_; }
   int iterations() const { return iterations_; }
+  // Forgets the previous active set: the next solve starts cold, as the first one did.
+  void reset_warm_start() { previous_active_in_.clear(); }
   // Whether the last solve started from the previous active set (the warm start was accepted).
   bool warm_started() const { return warm_started_; }
   Status status() const { return status_; }
