@@ -9,7 +9,7 @@ SURFACE_MAP:          {type: mc.surface_map_t,          publishers: [surface_map
 OBSTACLE_MAP:         {type: mc.obstacle_map_t,         publishers: [surface_mapper]}
 FOOTSTEP_REQUEST:     {type: mc.footstep_request_t,     publishers: [operator]}
 FOOTSTEP_PLAN:        {type: mc.footstep_plan_t,        publishers: [step_planner]}
-CONTACT_PLAN_REQUEST: {type: mc.contact_plan_request_t, publishers: [operator]}
+CONTACT_PLAN_REQUEST: {type: mc.contact_plan_request_t, publishers: [operator, whole_body_ctrl]}
 WHOLE_BODY_PLAN:      {type: mc.whole_body_plan_t,      publishers: [contact_planner]}
 CONTROLLER_STATUS:    {type: mc.controller_status_t,    publishers: [whole_body_ctrl]}
 SIM_COMMAND:          {type: mc.sim_command_t,          publishers: [operator, whole_body_ctrl]}

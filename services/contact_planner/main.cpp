@@ -91,6 +91,8 @@ struct Planner {
   std::shared_ptr<mc::CollisionChecker> checker;  // for `model` in `scene`
   const mc::rt::Latest<mc::robot_state_t>* state = nullptr;
 
+  mc::whole_body_plan_t last_plan;  // the last successful plan, for LAST_PLAN requests
+  bool has_last_plan = false;
   std::deque<Job> queue;
   std::future<mc::SequencePlan> running;
   Job current;
@@ -151,6 +153,15 @@ struct Planner {
   }
 
   void on_request(const mc::contact_plan_request_t& r) {
+    if (r.mode == mc::contact_plan_request_t::LAST_PLAN) {  // the last plan again, unchanged
+      if (!has_last_plan) return refuse(r, "LAST_PLAN: no plan has been made yet");
+      mc::whole_body_plan_t again = last_plan;
+      again.utime = mc::rt::wall_utime();
+      svc.log().info("request " + std::to_string(r.request_id) + ": plan " + std::to_string(again.request_id) +
+                     " sent again");
+      svc.publish(mc::channels::WHOLE_BODY_PLAN, again);
+      return;
+    }
     if (!model) return refuse(r, "no ROBOT_MODEL received yet");
     if (!has_scene) return refuse(r, "no SCENE received yet");
     if (!state->has()) return refuse(r, "no EST_ROBOT_STATE received yet");
@@ -241,6 +252,7 @@ struct Planner {
       svc.report(id + " failed: " + (plan.ok ? msg.message : plan.message));
     }
     svc.publish(mc::channels::WHOLE_BODY_PLAN, msg);
+    if (ok) last_plan = msg, has_last_plan = true;
     start_next();
   }
 };

@@ -5,6 +5,7 @@
 // this adapter decodes messages for it, publishes what it commands and reports mode changes.
 #include <chrono>
 
+#include "mc/contact_plan_request_t.hpp"
 #include "mc/control/supervisor.hpp"
 #include "mc/controller_status_t.hpp"
 #include "mc/convert/plan.hpp"
@@ -42,6 +43,8 @@ mc::rt::ConfigSchema schema() {
         1.0);
   s.add("plausible.max_base_distance", 1000.0, "[m] a state whose base is farther from the origin is refused", 1.0);
   s.add("plausible.velocity_factor", 10.0, "a joint velocity beyond this times its URDF limit is refused", 1.0);
+  s.add("resume_plan", true,
+        "once balancing after a start, ask the planner for its last plan and resume it where the robot is");
   s.add("follow_plans", true, "execute WHOLE_BODY_PLANs (false: balance only, plans are ignored)");
   s.add("status_every", int64_t{10}, "CONTROLLER_STATUS every N ticks", 1.0, 100000.0);
   return s;
@@ -64,6 +67,8 @@ struct Controller {
   mc::SupervisorConfig config;
   std::string grasp_target;
   mc::PlausibilityLimits plausible;
+  static constexpr int64_t kLastPlanRequest = -1;  // request id of the LAST_PLAN request after a start
+  bool resume_plan = true, asked_last_plan = false, awaiting_last_plan = false;
   int status_every = 10;
   bool follow_plans = true;
   std::shared_ptr<const mc::Model> model;
@@ -87,13 +92,22 @@ struct Controller {
   }
 
   void on_plan(const mc::whole_body_plan_t& p) {
-    if (p.status != mc::whole_body_plan_t::OK) return;  // failures are the planner's to report
+    const bool resuming = awaiting_last_plan;
+    if (p.status != mc::whole_body_plan_t::OK) {                         // failures are the planner's to report
+      if (p.request_id == kLastPlanRequest) awaiting_last_plan = false;  // no plan to resume
+      return;
+    }
+    awaiting_last_plan = false;
     const std::string name = "plan " + std::to_string(p.request_id);
     if (!follow_plans) return svc.log().info(name + " ignored (follow_plans: false)");
     if (!supervisor) return svc.report(name + " refused: no ROBOT_MODEL yet");
     const mc::convert::DecodedPlan d = mc::convert::to_plan(*model, p);
     if (!d.error.empty()) return svc.report(name + " refused: " + d.error);
-    if (const std::string err = supervisor->follow(d.plan, p.request_id); !err.empty()) return svc.report(err);
+    // the plan the planner made last, asked for after a start: the robot may be part of the way
+    if (const std::string err =
+            resuming ? supervisor->resume(d.plan, p.request_id) : supervisor->follow(d.plan, p.request_id);
+        !err.empty())
+      return svc.report(resuming ? err + "; balancing where the robot is" : err);
     report_mode();
   }
 
@@ -119,6 +133,12 @@ struct Controller {
       return svc.report("EST_ROBOT_STATE refused: " + err);
     const mc::ControlTick& out = supervisor->tick(static_cast<double>(m.utime) * 1e-6, s.config, s.nu);
     report_mode();
+    if (resume_plan && follow_plans && !asked_last_plan && supervisor->mode() == mc::ControlMode::kBalancing) {
+      mc::contact_plan_request_t r{};  // a restart resumes the plan it was following
+      r.utime = m.utime, r.request_id = kLastPlanRequest, r.mode = mc::contact_plan_request_t::LAST_PLAN;
+      svc.publish(mc::channels::CONTACT_PLAN_REQUEST, r);
+      asked_last_plan = awaiting_last_plan = true;
+    }
     for (const auto& e : out.events) {
       mc::sim_command_t c{};
       c.utime = m.utime;
@@ -200,6 +220,7 @@ int run(Service& svc) {
   c.grasp_target = cfg.get<std::string>("grasp_target");
   c.status_every = static_cast<int>(cfg.get<int64_t>("status_every"));
   c.follow_plans = cfg.get<bool>("follow_plans");
+  c.resume_plan = cfg.get<bool>("resume_plan");
   svc.subscribe<mc::robot_model_t>(mc::channels::ROBOT_MODEL,
                                    [&](const mc::robot_model_t& m, const mc::rt::Received&) { c.on_model(m); });
   svc.subscribe<mc::robot_state_t>(mc::channels::EST_ROBOT_STATE,

@@ -28,7 +28,8 @@ mc::rt::ConfigSchema schema() {
   s.add("timestep", 0.001, "physics step [s]", 1e-5, 0.01);
   s.add("state_rate", 1000.0, "EST_ROBOT_STATE rate [Hz] (at most 1/timestep)", 1.0, 100000.0);
   s.add("divergence.max_base_distance", 1000.0, "[m] the base farther from the origin: diverged, stopped", 1.0);
-  s.add("divergence.velocity_factor", 10.0, "a joint faster than this times its URDF limit: diverged", 1.0);
+  s.add("divergence.velocity_factor", 100.0,
+        "a joint faster than this times its URDF limit: diverged (a light limb can swing at 10x its limit)", 1.0);
   s.add("solver_iterations", int64_t{100}, "contact solver iterations at most", 1.0, 10000.0);
   s.add("solver_residual", 1e-6, "the solver stops early below this squared velocity residual", 0.0);
   s.add("solver_sor", 1.0, "over-relaxation of the Gauss-Seidel contact solver", 0.1, 1.9);

@@ -155,6 +155,55 @@ TEST(Supervisor, NoticesAFallDampsAndRefusesPlansUntilAReset) {
   EXPECT_EQ(s.supervisor.mode(), ControlMode::kBalancing) << s.supervisor.message();
 }
 
+// A restarted controller given the plan it was following (whole_body_ctrl asks the planner for
+// its last plan): a fresh supervisor takes the stance where the robot is, then resumes the plan
+// from the point the robot is at, and the step completes.
+TEST(Supervisor, AFreshSupervisorResumesThePlanWhereTheRobotIs) {
+  SupervisedLoop s("stairs_paper");
+  ASSERT_TRUE(s.run(100));
+  const SequencePlan plan = first_step_plan(s.loop);
+  ASSERT_TRUE(plan.ok) << plan.message;
+  ASSERT_EQ(s.supervisor.follow(plan, 3), "");
+  const double total = s.supervisor.follower()->reference().duration();
+  while (s.plan_time() < 0.6 * total) ASSERT_TRUE(s.run(100)) << s.supervisor.message();
+  Supervisor fresh(s.loop.model, SupervisorConfig{});
+  auto tick = [&] {
+    const SimState st = s.loop.sim.state();
+    const ControlTick& t = fresh.tick(st.time, st.config, st.nu);
+    s.loop.sim.set_joint_torques(t.tau);
+    s.loop.sim.step();
+  };
+  tick();
+  ASSERT_EQ(fresh.mode(), ControlMode::kBalancing) << fresh.message();
+  ASSERT_EQ(fresh.resume(plan, 3), "");
+  EXPECT_TRUE(contains(fresh.message(), "resumed plan 3 at ")) << fresh.message();
+  const double resumed_at = std::stod(fresh.message().substr(std::string("resumed plan 3 at ").size()));
+  EXPECT_GT(resumed_at, 0.4 * plan.duration) << fresh.message();  // not from the start
+  while (!fresh.follower()->finished()) {
+    tick();
+    ASSERT_EQ(fresh.mode(), ControlMode::kFollowing) << fresh.message();
+  }
+  const Pose left = [&] {
+    Data d(s.loop.model);
+    forward_kinematics(s.loop.model, d, s.loop.sim.state().config);
+    return frame_pose(s.loop.model, d, s.loop.model.frame("l_sole"));
+  }();
+  EXPECT_LT((left.p - Vec3(0.36, left.p.y(), 0.05)).norm(), 0.02) << left.p.transpose();
+}
+
+// A plan whose contacts the robot is not on cannot be resumed, and says so.
+TEST(Supervisor, APlanTheRobotIsNotOnIsNotResumed) {
+  SupervisedLoop s("flat");
+  ASSERT_TRUE(s.run(100));
+  SequencePlan plan = first_step_plan(s.loop);
+  ASSERT_TRUE(plan.ok) << plan.message;
+  for (auto& set : plan.sequence)
+    for (auto& c : set) c.pose.p.x() += 0.5;  // every contact half a metre ahead
+  const std::string why = s.supervisor.resume(plan, 4);
+  EXPECT_TRUE(contains(why, "plan 4 not resumed: the robot's end effectors are not on the contacts")) << why;
+  EXPECT_EQ(s.supervisor.mode(), ControlMode::kBalancing);
+}
+
 // Balancing through a push it can absorb is not a fall.
 TEST(Supervisor, AnAbsorbedPushIsNotAFall) {
   SupervisedLoop s("flat");

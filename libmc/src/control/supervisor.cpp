@@ -49,24 +49,66 @@ void Supervisor::set_mode(ControlMode mode, const std::string& why) {
   mode_ = mode, message_ = why, changed_ = true;
 }
 
-std::string Supervisor::follow(const SequencePlan& plan, int64_t id) {
-  const std::string name = "plan " + std::to_string(id) + " refused: ";
-  if (mode_ == ControlMode::kFallen) return name + "the robot has fallen (" + message_ + ")";
-  if (!has_stance_) return name + "not balancing yet";
-  if (plan.waypoints.empty()) return name + "no waypoints";
+std::string Supervisor::refusal(const SequencePlan& plan) const {
+  if (mode_ == ControlMode::kFallen) return "the robot has fallen (" + message_ + ")";
+  if (!has_stance_) return "not balancing yet";
+  if (plan.waypoints.empty()) return "no waypoints";
   for (const auto& w : plan.waypoints)
     if (w.y.q.size() != model_.nq() || w.config.q.size() != model_.nq())
-      return name + "waypoints with " + std::to_string(w.y.q.size()) + " joints, the model has " +
-             std::to_string(model_.nq());
+      return "waypoints with " + std::to_string(w.y.q.size()) + " joints, the model has " + std::to_string(model_.nq());
   for (const auto& set : plan.sequence)
     for (const auto& c : set)
       if (model_.frame_index(c.end_effector) < 0)
-        return name + "contact " + c.label + " on '" + c.end_effector + "', no frame of " + model_.name;
+        return "contact " + c.label + " on '" + c.end_effector + "', no frame of " + model_.name;
+  return "";
+}
+
+std::string Supervisor::follow(const SequencePlan& plan, int64_t id) {
+  const std::string name = "plan " + std::to_string(id) + " refused: ";
+  if (const std::string why = refusal(plan); !why.empty()) return name + why;
   const ComConfiguration now = to_com_configuration(model_, data_, current_);
   const double off = (plan.waypoints.front().y.com - now.com).norm();
   if (off > config_.max_plan_start_error)
     return name + "it starts " + fmt("%.3f", off) + " m from the current CoM (at most " +
            fmt("%.3f", config_.max_plan_start_error) + ")";
+  take_over(plan, id, "following plan " + std::to_string(id));
+  return "";
+}
+
+std::string Supervisor::resume(const SequencePlan& plan, int64_t id) {
+  const std::string name = "plan " + std::to_string(id) + " not resumed: ";
+  if (const std::string why = refusal(plan); !why.empty()) return name + why;
+  // the waypoint closest to the robot's CoM among those whose contacts are where the robot's
+  // end effectors are: the robot is somewhere along the plan, holding that waypoint's set
+  const ComConfiguration now = to_com_configuration(model_, data_, current_);  // runs FK of current_
+  size_t best = plan.waypoints.size();
+  double best_off = std::numeric_limits<double>::infinity();
+  for (size_t i = 0; i < plan.waypoints.size(); ++i) {
+    const PlanWaypoint& w = plan.waypoints[i];
+    const ContactSet& set = plan.sequence[std::min<size_t>(static_cast<size_t>(w.phase), plan.sequence.size() - 1)];
+    bool held = true;
+    for (const auto& c : set)
+      held &= (frame_pose(model_, data_, model_.frame(c.end_effector)).p - c.pose.p).norm() <= kResumeContactTolerance;
+    const double off = (w.y.com - now.com).norm();
+    if (held && off < best_off) best = i, best_off = off;
+  }
+  if (best == plan.waypoints.size())
+    return name + "the robot's end effectors are not on the contacts of any point of it";
+  if (best_off > config_.max_plan_start_error)
+    return name + "its closest point is " + fmt("%.3f", best_off) + " m from the current CoM (at most " +
+           fmt("%.3f", config_.max_plan_start_error) + ")";
+  SequencePlan rest = plan;
+  const double t0 = plan.waypoints[best].time;
+  rest.waypoints.erase(rest.waypoints.begin(), rest.waypoints.begin() + static_cast<long>(best));
+  for (auto& w : rest.waypoints) w.time -= t0;
+  rest.duration = std::max(0.0, plan.duration - t0);
+  take_over(
+      rest, id,
+      "resumed plan " + std::to_string(id) + " at " + fmt("%.2f", t0) + " s of " + fmt("%.2f", plan.duration) + " s");
+  return "";
+}
+
+void Supervisor::take_over(const SequencePlan& plan, int64_t id, const std::string& message) {
   follower_ = std::make_unique<PlanFollower>(model_, start_from(model_, plan, current_, config_.plan_blend_time));
   // the controller's workspace for every shape of reference the plan will give it, now rather
   // than at a tick: at each waypoint and half-way to the next (load ramps)
@@ -78,8 +120,7 @@ std::string Supervisor::follow(const SequencePlan& plan, int64_t id) {
       controller_.prepare(ahead.sample(0.5 * (waypoints[i].time + waypoints[i + 1].time)).reference);
   }
   plan_id_ = id;
-  set_mode(ControlMode::kFollowing, "following plan " + std::to_string(id));
-  return "";
+  set_mode(ControlMode::kFollowing, message);
 }
 
 void Supervisor::take_stance(const Configuration& config) {

@@ -61,6 +61,12 @@ class Supervisor {
   // Takes plan `id` over from the next tick on, blended from the current posture. Returns an
   // empty string, or why the plan was refused (and nothing changes).
   std::string follow(const SequencePlan& plan, int64_t id);
+  // The same for a plan the robot may already be part of the way through (a restarted
+  // controller given the plan it was following): from the waypoint closest to the robot's CoM
+  // among those whose contacts the robot's end effectors are on (within 3 cm), blended from the
+  // current posture; refused with the reason when there is none within max_plan_start_error.
+  std::string resume(const SequencePlan& plan, int64_t id);
+  static constexpr double kResumeContactTolerance = 0.03;  // [m]
 
   // One tick for the state measured at `time` [s] (configuration, nu = (v_b, w_b, qdot)).
   const ControlTick& tick(double time, const Configuration& config, const Eigen::VectorXd& nu);
@@ -79,6 +85,8 @@ class Supervisor {
   void set_mode(ControlMode mode, const std::string& why);
   void take_stance(const Configuration& config);
   void check_tracking(const BalanceOutput& out);
+  std::string refusal(const SequencePlan& plan) const;  // why no plan can be taken over, "" when it can
+  void take_over(const SequencePlan& plan, int64_t id, const std::string& message);
   std::string fallen(const Data& data) const;  // why the robot has fallen, "" when it has not
   double lowest_sole(const Data& data) const;
 
