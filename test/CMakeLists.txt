@@ -148,6 +148,22 @@ target_include_directories(test_control PRIVATE control)
 target_compile_definitions(test_control PRIVATE MC_CONFIG_DIR="${MC_CONFIG_DIR}")
 gtest_discover_tests(test_control DISCOVERY_MODE PRE_TEST PROPERTIES TIMEOUT 300)
 
+# Control over a lossy link between two network namespaces (root, nftables; netns_loss.sh).
+add_executable(test_loss_netns integration/test_loss_netns.cpp)
+target_link_libraries(test_loss_netns PRIVATE mc_lcmtypes GTest::gtest_main)
+target_include_directories(test_loss_netns PRIVATE support)
+target_compile_definitions(test_loss_netns PRIVATE MC_CONFIG_DIR="${MC_CONFIG_DIR}"
+  MC_WHOLE_BODY_CTRL="$<TARGET_FILE:whole_body_ctrl>" MC_MODEL_PUBLISHER="$<TARGET_FILE:model_publisher>"
+  MC_BULLET_SIM="$<TARGET_FILE:bullet_sim>" MC_CONTACT_PLANNER="$<TARGET_FILE:contact_planner>")
+add_dependencies(test_loss_netns whole_body_ctrl model_publisher bullet_sim contact_planner)
+# 10 % of the packets lost each way: the robot balances, absorbs a push and climbs the paper's
+# stairs in real time (about 3 minutes). The bench measures the largest loss it survives.
+foreach(what BalancesAndAbsorbsAPushOverALossyLink ClimbsThePaperStairsOverALossyLink)
+  add_test(NAME netns.LossNetns.${what} COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/integration/netns_loss.sh LossNetns.${what})
+  set_tests_properties(netns.LossNetns.${what} PROPERTIES TIMEOUT 600 RUN_SERIAL TRUE
+    ENVIRONMENT "${script_env};MC_TEST_LOSS_NETNS=$<TARGET_FILE:test_loss_netns>;MC_LOSS_PERCENT=10")
+endforeach()
+
 # Its own binary: it replaces the C allocator to count the controller tick's allocations.
 add_executable(test_tick_allocations control/test_tick_allocations.cpp)
 target_link_libraries(test_tick_allocations PRIVATE mc_control mc_plan mc_sim GTest::gtest_main)

@@ -5,6 +5,7 @@
 // answering (heartbeat, progress, more requests queued) while it plans. The same seed and the
 // same inputs give the same plan.
 #include <deque>
+#include <filesystem>
 #include <future>
 #include <mutex>
 
@@ -261,6 +262,8 @@ int run(Service& svc) {
   const auto& cfg = svc.config();
   Planner p(svc);
   p.task_dir = cfg.path("task_dir");
+  if (std::error_code ec; !std::filesystem::is_directory(p.task_dir, ec))
+    throw std::runtime_error("config key 'task_dir': no directory " + p.task_dir);
   p.max_queue = static_cast<size_t>(cfg.get<int64_t>("queue"));
   p.max_state_age = cfg.get<double>("max_state_age");
   p.max_time_limit = cfg.get<double>("max_time_limit");

@@ -226,6 +226,11 @@ struct Sim {
     for (int i = 0; i < c.num_joints; ++i) {
       if (model.joint_index(c.joint_name[i]) < 0) return "unknown joint name '" + c.joint_name[i] + "'";
       if (c.kp[i] < 0 || c.kd[i] < 0) return "negative gain for joint '" + c.joint_name[i] + "'";
+      // a torque no controller means (beyond 10 times the joint's limit) is refused, not clamped
+      const mc::Joint& joint = model.joints[static_cast<size_t>(model.joint_index(c.joint_name[i]))];
+      if (joint.effort_limit > 0 && std::fabs(c.torque[i]) > plausible.effort_factor * joint.effort_limit)
+        return "torque of " + c.joint_name[i] + " " + std::to_string(c.torque[i]) + " N m is beyond " +
+               std::to_string(plausible.effort_factor) + " times its limit";
     }
     return "";
   }

@@ -58,6 +58,10 @@ target_include_directories(bench_climb PRIVATE ${PROJECT_SOURCE_DIR}/test/contro
 target_compile_definitions(bench_climb PRIVATE MC_CONFIG_DIR="${MC_CONFIG_DIR}")
 mc_benchmark(lines $<TARGET_FILE:bench_climb>)
 
+# the largest packet loss the balancing robot survives, over two network namespaces (root)
+mc_benchmark(lines env MC_ROOT=${PROJECT_SOURCE_DIR} MC_BUILD_DIR=${PROJECT_BINARY_DIR}
+  MC_TEST_LOSS_NETNS=$<TARGET_FILE:test_loss_netns> bash ${CMAKE_CURRENT_SOURCE_DIR}/loss_survived.sh)
+
 # the fuzz campaign at bench scale: 3600 messages on each of the 14 channels (50 400 and fragments)
 mc_benchmark(lines bash ${PROJECT_SOURCE_DIR}/scripts/fuzz.sh ${PROJECT_BINARY_DIR} --messages 3600 --port 7798)
 
