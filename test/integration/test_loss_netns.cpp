@@ -18,6 +18,7 @@
 #include "mc/robot_state_t.hpp"
 #include "mc/sim_command_t.hpp"
 #include "mc/whole_body_plan_t.hpp"
+#include "pipeline_client.hpp"
 
 namespace {
 
@@ -39,13 +40,7 @@ std::vector<std::string> in_sim_netns(std::vector<std::string> argv) {
   return argv;
 }
 
-struct Stack {
-  lcm::LCM lcm{kUrl};
-  mc::controller_status_t status{};
-  int statuses = 0, states = 0;
-  mc::robot_state_t state{};
-  mc::whole_body_plan_t plan{};
-  bool held = false, fallen = false;
+struct Stack : mc::testing::PipelineClient {
   const std::string config = MC_CONFIG_DIR;
   ChildProcess ctrl{{MC_WHOLE_BODY_CTRL, "--lcm-url", kUrl, "--config", write("ctrl", "follow_plans: true\n")}};
   ChildProcess planner{
@@ -55,33 +50,7 @@ struct Stack {
   ChildProcess sim{in_sim_netns({MC_BULLET_SIM, "--lcm-url", kUrl, "--config",
                                  write("sim", "urdf: " + config + "/robots/toro/toro.urdf\nscene: " + config +
                                                   "/scenes/stairs_paper.yaml\nmode: realtime\n")})};
-  Stack() {
-    lcm.subscribeFunction<mc::controller_status_t, Stack*>(
-        mc::channels::CONTROLLER_STATUS,
-        [](const lcm::ReceiveBuffer*, const std::string&, const mc::controller_status_t* s, Stack* c) {
-          c->status = *s;
-          ++c->statuses;
-          c->held |= s->mode == mc::controller_status_t::HOLD;
-          c->fallen |= s->mode == mc::controller_status_t::FALLEN;
-        },
-        this);
-    lcm.subscribeFunction<mc::robot_state_t, Stack*>(
-        mc::channels::EST_ROBOT_STATE,
-        [](const lcm::ReceiveBuffer*, const std::string&, const mc::robot_state_t* s, Stack* c) {
-          c->state = *s;
-          ++c->states;
-        },
-        this);
-    lcm.subscribeFunction<mc::whole_body_plan_t, Stack*>(
-        mc::channels::WHOLE_BODY_PLAN,
-        [](const lcm::ReceiveBuffer*, const std::string&, const mc::whole_body_plan_t* p, Stack* c) { c->plan = *p; },
-        this);
-  }
-  bool wait(const std::function<bool()>& pred, double timeout) {
-    const auto end = Clock::now() + std::chrono::duration<double>(timeout);
-    while (!pred() && Clock::now() < end) lcm.handleTimeout(10);
-    return pred();
-  }
+  Stack() : PipelineClient(kUrl) {}
   // The controller balancing, then the scene's stance taken again with it running.
   bool start() {
     mc::sim_command_t reset{};
@@ -90,7 +59,7 @@ struct Stack {
     if (!wait([&] { return statuses > 0 && status.mode == mc::controller_status_t::BALANCING; }, 20)) return false;
     lcm.publish(mc::channels::SIM_COMMAND, &reset);
     if (!wait([&] { return state.utime > 0 && state.utime < 500000; }, 5)) return false;
-    wait([] { return false; }, 2.0);  // standing
+    listen(2.0);  // standing
     return !fallen;
   }
   double com_error() const {
@@ -104,7 +73,7 @@ TEST(LossNetns, BalancesAndAbsorbsAPushOverALossyLink) {
   ASSERT_TRUE(s.start()) << "the loop did not start: " << s.status.message;
   const int before = s.states;
   const int64_t t0 = s.state.utime;
-  s.wait([] { return false; }, 2.0);
+  s.listen(2.0);
   // the link loses packets: that share of the 1 kHz states (one per ms of simulated time) is
   // missing on this side; binomial, n states at loss p: standard deviation sqrt(n p (1 - p))
   const double p = std::atof(std::getenv("MC_LOSS_PERCENT") ? std::getenv("MC_LOSS_PERCENT") : "0") / 100.0;
@@ -119,7 +88,7 @@ TEST(LossNetns, BalancesAndAbsorbsAPushOverALossyLink) {
   push.duration = 0.25;
   push.base_pose.orientation[0] = 1;
   s.lcm.publish(mc::channels::SIM_COMMAND, &push);
-  s.wait([] { return false; }, 3.0);
+  s.listen(3.0);
   EXPECT_FALSE(s.fallen) << s.status.message;
   EXPECT_EQ(s.status.mode, mc::controller_status_t::BALANCING) << s.status.message;
   EXPECT_LT(s.com_error(), 0.01);
@@ -136,7 +105,7 @@ TEST(LossNetns, ClimbsThePaperStairsOverALossyLink) {
     s.lcm.publish(mc::channels::CONTACT_PLAN_REQUEST, &r);
     ASSERT_TRUE(s.wait([&] { return s.plan.request_id == attempt; }, 60)) << "no answer";
     planned = s.plan.status == mc::whole_body_plan_t::OK;
-    if (!planned) s.wait([] { return false; }, 0.5);
+    if (!planned) s.listen(0.5);
   }
   ASSERT_TRUE(planned) << s.plan.message;
   const double duration = s.plan.waypoints.back().time;
@@ -145,7 +114,7 @@ TEST(LossNetns, ClimbsThePaperStairsOverALossyLink) {
       << s.status.message;
   EXPECT_FALSE(s.held) << s.status.message;
   EXPECT_FALSE(s.fallen) << s.status.message;
-  s.wait([] { return false; }, 1.0);
+  s.listen(1.0);
   // the top step of config/scenes/stairs_paper.yaml is at 0.15 m: the pelvis is above it
   EXPECT_GT(s.state.base_pose.position[2], 0.15 + 0.9) << "not on the top step";
   EXPECT_GT(s.state.base_pose.position[0], 0.6);

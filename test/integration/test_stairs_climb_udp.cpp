@@ -22,6 +22,7 @@
 #include "mc/service_status_t.hpp"
 #include "mc/sim_command_t.hpp"
 #include "mc/whole_body_plan_t.hpp"
+#include "pipeline_client.hpp"
 
 namespace {
 
@@ -34,50 +35,7 @@ std::string write(const std::string& name, const std::string& text) {
   return path;
 }
 
-struct Client {
-  lcm::LCM lcm;
-  mc::controller_status_t status{};
-  int statuses = 0;
-  mc::robot_state_t state{};
-  mc::whole_body_plan_t plan{};
-  bool held = false;
-  std::vector<std::string> reports;  // MC_STATUS of every service: "name: message", on change
-  std::string all_reports() const {
-    std::string out;
-    for (const auto& r : reports) out += r + "\n";
-    return out;
-  }
-  explicit Client(const std::string& url) : lcm(url) {
-    lcm.subscribeFunction<mc::service_status_t, Client*>(
-        mc::channels::MC_STATUS,
-        [](const lcm::ReceiveBuffer*, const std::string&, const mc::service_status_t* s, Client* c) {
-          const std::string r = s->name + ": " + s->message;
-          if (c->reports.empty() || c->reports.back() != r) c->reports.push_back(r);
-        },
-        this);
-    lcm.subscribeFunction<mc::controller_status_t, Client*>(
-        mc::channels::CONTROLLER_STATUS,
-        [](const lcm::ReceiveBuffer*, const std::string&, const mc::controller_status_t* s, Client* c) {
-          c->status = *s;
-          ++c->statuses;
-          c->held |= s->mode == mc::controller_status_t::HOLD;
-        },
-        this);
-    lcm.subscribeFunction<mc::robot_state_t, Client*>(
-        mc::channels::EST_ROBOT_STATE,
-        [](const lcm::ReceiveBuffer*, const std::string&, const mc::robot_state_t* s, Client* c) { c->state = *s; },
-        this);
-    lcm.subscribeFunction<mc::whole_body_plan_t, Client*>(
-        mc::channels::WHOLE_BODY_PLAN,
-        [](const lcm::ReceiveBuffer*, const std::string&, const mc::whole_body_plan_t* p, Client* c) { c->plan = *p; },
-        this);
-  }
-  bool wait(const std::function<bool()>& pred, double timeout) {
-    const auto end = Clock::now() + std::chrono::duration<double>(timeout);
-    while (!pred() && Clock::now() < end) lcm.handleTimeout(10);
-    return pred();
-  }
-};
+using Client = mc::testing::PipelineClient;
 
 // The four processes on one multicast group, the loop started from the scene's stance.
 struct Climb {
@@ -110,7 +68,7 @@ struct Climb {
       running = client.wait([&] { return client.statuses > 0; }, 0.5);
     }
     client.lcm.publish(mc::channels::SIM_COMMAND, &reset);  // from the scene's stance, balanced
-    client.wait([] { return false; }, 0.2);
+    client.listen(0.2);
     return running;
   }
   // Asks for the scene's plan until the planner has what it needs; "" or why not.
@@ -124,13 +82,13 @@ struct Climb {
       if (!client.wait([&] { return client.plan.request_id == attempt; }, 60)) return "no answer";
       if (client.plan.status == mc::whole_body_plan_t::OK) return "";
       if (client.plan.message.find("received yet") == std::string::npos) return client.plan.message;
-      client.wait([] { return false; }, 0.5);
+      client.listen(0.5);
     }
     return "the planner never had its inputs";
   }
   // Both soles on the top step within 3 cm of the task's last footsteps, the robot upright.
   void expect_on_the_top_step() {
-    client.wait([&] { return false; }, 1.0);  // settle on the final stance
+    client.listen(1.0);  // settle on the final stance
     const mc::Model model = mc::load_urdf_file(config + "/robots/toro/toro.urdf");
     const mc::convert::RobotState s = mc::convert::to_state(model, client.state);
     mc::Data d(model);
