@@ -23,7 +23,6 @@ for ns in "$a:va$$" "$b:vb$$"; do
   # states (with 1500 bytes it is two IP fragments, and losing either loses it: 2 p)
   ip -n "$n" link set "$dev" mtu 9000 up multicast on
   ip -n "$n" route add 224.0.0.0/4 dev "$dev"
-  ip netns exec "$n" sysctl -q -w net.core.rmem_default=4194304 net.core.rmem_max=4194304
   # drop at random what arrives through the veth, as a lossy wire does (a drop on the way out
   # would fail the sender's sendto with EPERM; copies looped back inside a namespace are kept)
   ip netns exec "$n" nft add table inet loss

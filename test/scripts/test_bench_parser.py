@@ -27,7 +27,9 @@ def instantiate(fmt):
         if c.endswith(("d", "u", "zu", "ld", "lld")):
             return "7"
         return "12.5"
-    return CONVERSION.sub(sample, fmt.replace("\\n", ""))
+    # shell scripts print variables: $name or ${name} stands for a number
+    text = re.sub(r"\$\{?[A-Za-z_][A-Za-z0-9_]*\}?", "7", fmt.replace("\\n", ""))
+    return CONVERSION.sub(sample, text)
 
 
 def bench_formats():
