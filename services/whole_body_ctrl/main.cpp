@@ -42,7 +42,8 @@ mc::rt::ConfigSchema schema() {
   s.add("fall.min_com_height_ratio", 0.5, "CoM over the lowest sole below this share of the stance's -> FALLEN", 0.0,
         1.0);
   s.add("plausible.max_base_distance", 1000.0, "[m] a state whose base is farther from the origin is refused", 1.0);
-  s.add("plausible.velocity_factor", 10.0, "a joint velocity beyond this times its URDF limit is refused", 1.0);
+  s.add("plausible.velocity_factor", 100.0,
+        "a joint velocity beyond this times its URDF limit is refused (light wrists reach 30x while settling)", 1.0);
   s.add("resume_plan", true,
         "once balancing after a start, ask the planner for its last plan and resume it where the robot is");
   s.add("follow_plans", true, "execute WHOLE_BODY_PLANs (false: balance only, plans are ignored)");

@@ -11,9 +11,12 @@
 namespace mc {
 
 struct PlausibilityLimits {
-  double max_base_distance = 1000;     // [m] of the base from the world's origin
-  double joint_limit_margin = 0.5;     // [rad] or [m] beyond a joint's limits
-  double velocity_factor = 10;         // |qdot_j| <= factor * velocity limit (or default_joint_velocity)
+  double max_base_distance = 1000;  // [m] of the base from the world's origin
+  double joint_limit_margin = 0.5;  // [rad] or [m] beyond a joint's limits
+  // |qdot_j| <= factor * velocity limit (or default_joint_velocity). Generous on purpose: a light
+  // wrist swings at 10-30x its limit while the robot settles; refusing such a state takes the
+  // controller away exactly when it is needed (the demo's robot fell that way at a factor of 10)
+  double velocity_factor = 100;
   double default_joint_velocity = 50;  // [rad/s] for joints without a URDF velocity limit
   double max_base_speed = 20;          // [m/s]
   double max_base_rate = 50;           // [rad/s]
