@@ -117,10 +117,15 @@ void Solver::directions(const Eigen::VectorXd& n) {
 }
 
 void Solver::rotate_columns(int a, int b, double c, double s) {
-  // (J_a, J_b) <- (c J_a + s J_b, -s J_a + c J_b), vectorized over the rows
-  tmp_.noalias() = c * J_.col(a) + s * J_.col(b);
-  J_.col(b) = -s * J_.col(a) + c * J_.col(b);
-  J_.col(a) = tmp_;
+  // (J_a, J_b) <- (c J_a + s J_b, -s J_a + c J_b) in one pass over the rows (columns of a
+  // force QP are 15 long: Eigen's expression set-up per call cost more than the arithmetic)
+  double* ja = J_.col(a).data();
+  double* jb = J_.col(b).data();
+  for (int i = 0; i < n_; ++i) {
+    const double x = ja[i], y = jb[i];
+    ja[i] = c * x + s * y;
+    jb[i] = -s * x + c * y;
+  }
 }
 
 bool Solver::add_constraint() {
