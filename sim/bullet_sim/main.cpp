@@ -113,14 +113,14 @@ struct Sim {
   }
 
   void advance(int ticks) {
+    mc::SimState s = world->state();
     for (int i = 0; i < ticks && !diverged; ++i) {
-      const mc::SimState s = world->state();
       const int clamped = world->set_joint_torques(torques(s));
       world->step();
       ++tick;
+      s = world->state();  // once per tick: the check below and the next tick's torques
       // a state no robot can be in is the physics diverging: reported, never published
-      if (const std::string why = mc::implausible_state(model, world->state().config, world->state().nu, plausible);
-          !why.empty()) {
+      if (const std::string why = mc::implausible_state(model, s.config, s.nu, plausible); !why.empty()) {
         diverged = true;
         char at[64];
         std::snprintf(at, sizeof(at), "simulation diverged at t = %.3f s: ", world->time());
