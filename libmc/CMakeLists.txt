@@ -49,3 +49,22 @@ add_library(mc_control src/control/balance_controller.cpp src/control/plan_refer
   src/control/supervisor.cpp)
 target_include_directories(mc_control PUBLIC include)
 target_link_libraries(mc_control PUBLIC mc_force mc_plan)
+
+# Perception (Sec. II): rendering and sensor model for the simulated camera, surface segmentation
+# and mapping. OpenCV stays inside src/perception (smoothing, box filters, contours).
+# Debian's libopencv-imgproc-dev ships headers and libraries but no CMake config (that comes
+# with the full libopencv-dev): find the two libraries directly.
+find_path(OPENCV_INCLUDE_DIR opencv2/imgproc.hpp PATH_SUFFIXES opencv4 REQUIRED)
+find_library(OPENCV_CORE_LIBRARY opencv_core REQUIRED)
+find_library(OPENCV_IMGPROC_LIBRARY opencv_imgproc REQUIRED)
+add_library(mc_perception src/perception/camera.cpp src/perception/depth_renderer.cpp
+  src/perception/depth_sensor_model.cpp src/perception/depth_multipliers.cpp src/perception/robot_primitives.cpp
+  src/perception/point_cloud.cpp src/perception/normals.cpp src/perception/flood_fill.cpp
+  src/perception/region_growing.cpp src/perception/surface_boundary.cpp src/perception/surface_segmenter.cpp
+  src/perception/segmentation_metrics.cpp)
+target_include_directories(mc_perception PUBLIC include)
+target_include_directories(mc_perception SYSTEM PRIVATE ${OPENCV_INCLUDE_DIR})
+target_link_libraries(mc_perception PUBLIC mc_model PRIVATE ${OPENCV_IMGPROC_LIBRARY} ${OPENCV_CORE_LIBRARY})
+# Per-pixel loops: let the compiler vectorise them (GCC's -O2 keeps to its cheapest cost model; sqrt
+# only vectorises when it need not set errno).
+target_compile_options(mc_perception PRIVATE $<$<NOT:$<CONFIG:Debug>>:-O3> -fno-math-errno -fno-trapping-math)

@@ -191,3 +191,13 @@ target_compile_definitions(test_stairs_climb_udp PRIVATE MC_CONFIG_DIR="${MC_CON
   MC_BULLET_SIM="$<TARGET_FILE:bullet_sim>" MC_CONTACT_PLANNER="$<TARGET_FILE:contact_planner>")
 add_dependencies(test_stairs_climb_udp whole_body_ctrl model_publisher bullet_sim contact_planner)
 gtest_discover_tests(test_stairs_climb_udp DISCOVERY_MODE PRE_TEST TEST_PREFIX udp. PROPERTIES TIMEOUT 600)
+
+# Perception (Sec. II)
+add_library(mc_perception_scene STATIC support/perception_scene.cpp support/perception_truth.cpp support/perception_eval.cpp)
+target_include_directories(mc_perception_scene PUBLIC support)
+target_link_libraries(mc_perception_scene PUBLIC mc_perception mc_sim)
+add_executable(test_perception perception/test_depth_rendering.cpp perception/test_segmentation_stages.cpp
+  perception/test_perception_scenes.cpp)
+target_link_libraries(test_perception PRIVATE mc_perception_scene GTest::gtest_main)
+target_compile_definitions(test_perception PRIVATE MC_CONFIG_DIR="${MC_CONFIG_DIR}")
+gtest_discover_tests(test_perception DISCOVERY_MODE PRE_TEST)

@@ -457,7 +457,9 @@
   <joint name="head_camera_joint" type="fixed">
     <parent link="head"/>
     <child link="head_camera"/>
-    <origin xyz="0.125 0 0.1" rpy="0 0 0"/>
+    <!-- pitched down by 1.0 rad (57 deg): with the neck straight the view spans the ground from
+         about 0.4 m to 2.7 m in front of the feet, what a walking robot needs; configured here -->
+    <origin xyz="0.125 0 0.1" rpy="0 1.0 0"/>
   </joint>
   <link name="head_camera">
     <!-- Asus Xtion-like depth camera body frame, x forward (viewing direction), y left, z up (frame only, no inertial) -->

@@ -1,0 +1,17 @@
+// The robot's collision shapes as render primitives at a configuration (after forward kinematics):
+// what the head camera sees of the robot itself, and what the mapper filters out.
+#pragma once
+
+#include <vector>
+
+#include "mc/model/data.hpp"
+#include "mc/perception/depth_renderer.hpp"
+
+namespace mc {
+
+// One primitive per collision shape; its id is first_id + the shape's index in Model::collisions.
+// `padding` [m] inflates every shape (a self filter wants a margin).
+void robot_primitives(const Model& model, const Data& data, int first_id, double padding,
+                      std::vector<RenderPrimitive>& out);
+
+}  // namespace mc

@@ -1,0 +1,30 @@
+#include "mc/perception/robot_primitives.hpp"
+
+namespace mc {
+
+void robot_primitives(const Model& model, const Data& data, int first_id, double padding,
+                      std::vector<RenderPrimitive>& out) {
+  for (size_t i = 0; i < model.collisions.size(); ++i) {
+    const CollisionShape& s = model.collisions[i];
+    RenderPrimitive p;
+    p.pose = data.body[s.body] * s.placement;
+    p.id = first_id + static_cast<int>(i);
+    switch (s.type) {
+      case CollisionShape::Type::kBox:
+        p.type = RenderPrimitive::Type::kBox;
+        p.size = s.size + Vec3::Constant(2 * padding);
+        break;
+      case CollisionShape::Type::kCylinder:
+        p.type = RenderPrimitive::Type::kCylinder;
+        p.size = Vec3(s.size.x() + padding, s.size.y() + padding, s.size.z() + 2 * padding);
+        break;
+      case CollisionShape::Type::kSphere:
+        p.type = RenderPrimitive::Type::kSphere;
+        p.size = s.size + Vec3::Constant(padding);
+        break;
+    }
+    out.push_back(p);
+  }
+}
+
+}  // namespace mc

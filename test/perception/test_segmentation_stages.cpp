@@ -1,0 +1,225 @@
+// Sec. II-A step by step on synthetic images with analytic answers.
+#include <gtest/gtest.h>
+
+#include <algorithm>
+#include <cmath>
+#include <set>
+
+#include "mc/perception/depth_renderer.hpp"
+#include "mc/perception/depth_sensor_model.hpp"
+#include "mc/perception/segmentation_metrics.hpp"
+#include "mc/perception/surface_segmenter.hpp"
+
+namespace mc {
+namespace {
+
+RenderPrimitive box(const Vec3& centre, const Vec3& size, int id, const Mat3& R = Mat3::Identity()) {
+  RenderPrimitive b;
+  b.pose.R = R;
+  b.pose.p = centre;
+  b.size = size;
+  b.id = id;
+  return b;
+}
+
+// A camera 1.6 m above the ground at x = 0, looking along +x and pitched down by `pitch`.
+Pose head_camera(double pitch) {
+  // optical z = forward-down, x = right (-y world), y = down
+  const Vec3 fwd(std::cos(pitch), 0, -std::sin(pitch));
+  const Vec3 right(0, -1, 0);
+  Pose p;
+  p.R.col(0) = right;
+  p.R.col(2) = fwd;
+  p.R.col(1) = fwd.cross(right);
+  p.p = Vec3(0, 0, 1.6);
+  return p;
+}
+
+struct Frame {
+  PinholeCamera cam = PinholeCamera::from_fov(640, 480, 58.0 * M_PI / 180);
+  Pose pose;
+  DepthView truth;
+  std::vector<uint16_t> depth;  // counts of `unit`
+  double unit = 0.001;
+  Vec3 up() const { return pose.R.transpose() * Vec3::UnitZ(); }
+};
+
+Frame render(const std::vector<RenderPrimitive>& prims, const Pose& pose, bool noisy, double unit = 0.001) {
+  Frame f;
+  f.pose = pose;
+  DepthRenderer().render(f.cam, pose, prims, f.truth);
+  DepthSensorModel m;
+  m.distortion = false;
+  m.noise = noisy;
+  if (!noisy) m.disparity_subpixel = 0;
+  m.apply(f.cam, f.truth, 0, unit, f.depth);
+  f.unit = unit;
+  return f;
+}
+
+const RenderPrimitive kGround = box(Vec3(0, 0, -0.05), Vec3(20, 20, 0.1), 0);
+
+TEST(Normals, OfATiltedPlaneAreWithinAFractionOfADegree) {
+  // A ramp tilted by 0.3 rad about y filling the view.
+  const Mat3 R = Eigen::AngleAxisd(-0.3, Vec3::UnitY()).toRotationMatrix();
+  // Depth in 0.1 mm counts: rounding to 1 mm leaves terraces that tilt normals by up to
+  // 0.5 mm / (2 * normal_offset pixels) ~ 1 deg at 2 m.
+  const Frame f = render({box(Vec3(1.5, 0, -0.05), Vec3(20, 20, 0.1), 0, R)}, head_camera(1.0), false, 0.0001);
+  SurfaceSegmenter seg;
+  std::vector<Surface> s;
+  seg.segment(f.cam, f.depth.data(), f.unit, f.up(), nullptr, s);
+  const Vec3 n_true = f.pose.R.transpose() * R.col(2);
+  std::vector<double> err;
+  const NormalImage& N = seg.normals();
+  for (size_t i = 0; i < N.valid.size(); ++i)
+    if (N.valid.data[i])
+      err.push_back(std::acos(std::min(1.0, Vec3(N.nx.data[i], N.ny.data[i], N.nz.data[i]).dot(n_true))));
+  ASSERT_GT(err.size(), 0.9 * f.cam.pixels());
+  std::sort(err.begin(), err.end());
+  // 0.05 mm rounding over tangents of 6 pixels (1.5-2 cm): a few thousandths of a radian.
+  EXPECT_LT(err[err.size() / 2], 0.002);
+  EXPECT_LT(err[err.size() * 99 / 100], 0.005);
+  ASSERT_EQ(s.size(), 1u);
+  EXPECT_LT(std::acos(s[0].normal.dot(n_true)), 0.002);
+}
+
+TEST(FloodFill, SplitsAStepIntoTreadAndGroundAndDropsTheRiser) {
+  // A 0.15 m step 1 m ahead: the tread, the riser facing the camera, the ground.
+  const auto step = box(Vec3(1.3, 0, 0.075), Vec3(0.5, 1.2, 0.15), 1);
+  const Frame f = render({kGround, step}, head_camera(0.9), true);
+  SurfaceSegmenter seg;
+  std::vector<Surface> s;
+  seg.segment(f.cam, f.depth.data(), 0.001, f.up(), nullptr, s);
+  // Clusters of interest: the tread (z = 0.15) and the ground (z = 0), one each; the riser is
+  // vertical and not among them.
+  std::vector<double> heights;
+  for (const Surface& x : s) heights.push_back((f.pose * x.centroid).z());
+  std::sort(heights.begin(), heights.end());
+  ASSERT_EQ(heights.size(), 2u);
+  EXPECT_NEAR(heights[0], 0.0, 0.005);
+  EXPECT_NEAR(heights[1], 0.15, 0.005);
+  // The riser's pixels (label +x face... facing the camera is -x) belong to neither.
+  const int32_t riser = SurfaceLabel::make(1, 1);
+  int riser_px = 0, riser_in = 0;
+  std::set<int> surface_labels;
+  for (const Surface& x : s) surface_labels.insert(x.label);
+  for (size_t i = 0; i < f.truth.label.size(); ++i) {
+    if (f.truth.label[i] != riser || !f.depth[i]) continue;
+    ++riser_px;
+    riser_in += surface_labels.count(seg.labels().data[i]) > 0;
+  }
+  ASSERT_GT(riser_px, 2000);
+  // Region growing takes the riser's pixels within its tolerance of the tread's plane (below the
+  // edge) and of the ground's (above the floor), no more: 2 tol / 0.15 m of it, plus a margin.
+  const SegmentationParams p;
+  const double z = (f.pose.inverse() * Vec3(1.05, 0, 0.075)).z();
+  const double tol = std::min(p.grow_a + p.grow_b * z * z, p.grow_max);
+  EXPECT_LT(riser_in, (2 * tol / 0.15 + 0.05) * riser_px);
+}
+
+TEST(RegionGrowing, FillsAHoleTheFloodFillLeft) {
+  const Frame f = render({kGround}, head_camera(1.0), false);
+  SegmentationParams p;
+  Image<float> depth;
+  depth.resize(f.cam.width, f.cam.height);
+  for (size_t i = 0; i < depth.size(); ++i) depth.data[i] = f.depth[i] * 0.001f;
+  OrganizedCloud cloud;
+  back_project(f.cam, depth, cloud);
+  NormalImage normals;
+  estimate_normals(f.cam, depth, p, normals);
+  // Spoil the normals in a disc (what noise does): the flood fill cannot enter it.
+  const int cu = 320, cv = 240, r = 30;
+  int hole = 0;
+  for (int v = cv - r; v <= cv + r; ++v)
+    for (int u = cu - r; u <= cu + r; ++u)
+      if ((u - cu) * (u - cu) + (v - cv) * (v - cv) <= r * r) normals.valid(u, v) = 0, ++hole;
+  Image<int32_t> labels;
+  std::vector<int> counts;
+  std::vector<Vec3> means;
+  flood_fill_labels(cloud, normals, p, labels, counts, means);
+  const std::vector<int> interest = clusters_of_interest(counts, means, f.cam.pixels(), f.up(), p);
+  ASSERT_EQ(interest.size(), 1u);
+  EXPECT_EQ(labels(cu, cv), 0);
+  const std::vector<Cluster> grown = grow_regions(cloud, normals, interest, p, f.up(), labels);
+  int filled = 0;
+  for (int v = cv - r; v <= cv + r; ++v)
+    for (int u = cu - r; u <= cu + r; ++u)
+      if ((u - cu) * (u - cu) + (v - cv) * (v - cv) <= r * r) filled += labels(u, v) == interest[0];
+  EXPECT_EQ(filled, hole);
+  EXPECT_EQ(grown[0].count, f.cam.pixels());
+  EXPECT_NEAR(grown[0].plane.n.dot(f.up()), 1.0, 1e-4);
+}
+
+TEST(Boundary, OfABlockTopIsItsRectangle) {
+  // A 0.4 x 0.3 m block top 0.1 m high, 1.1 m ahead, well inside the view.
+  const auto block = box(Vec3(1.1, 0.05, 0.05), Vec3(0.4, 0.3, 0.1), 1);
+  const Frame f = render({kGround, block}, head_camera(1.0), true);
+  SurfaceSegmenter seg;
+  std::vector<Surface> s;
+  seg.segment(f.cam, f.depth.data(), 0.001, f.up(), nullptr, s);
+  const Surface* top = nullptr;
+  for (const Surface& x : s)
+    if ((f.pose * x.centroid).z() > 0.05) top = &x;
+  ASSERT_NE(top, nullptr);
+  EXPECT_FALSE(top->touches_image_border);
+  const std::vector<Vec3> corners = {{0.9, -0.1, 0.1}, {1.3, -0.1, 0.1}, {1.3, 0.2, 0.1}, {0.9, 0.2, 0.1}};
+  // Four corners, counter-clockwise from above, each within 1 cm of a true corner.
+  ASSERT_EQ(top->polygon.size(), 4u);
+  double turn = 0;
+  for (size_t k = 0; k < 4; ++k) {
+    const Vec3 a = f.pose * top->polygon[k], b = f.pose * top->polygon[(k + 1) % 4];
+    turn += a.x() * b.y() - b.x() * a.y();
+    double best = 1e9;
+    for (const Vec3& c : corners) best = std::min(best, (a - c).norm());
+    EXPECT_LT(best, 0.01) << "corner " << k;
+  }
+  EXPECT_GT(turn, 0) << "counter-clockwise seen from above";
+  EXPECT_NEAR(top->area, 0.12, 0.006);
+  EXPECT_NEAR((f.pose * top->centroid - Vec3(1.1, 0.05, 0.1)).norm(), 0.0, 0.005);
+}
+
+TEST(SurfaceSegmenter, RefusesBadInputWithTheReason) {
+  SurfaceSegmenter seg;
+  std::vector<Surface> s;
+  std::vector<uint16_t> d(640 * 480, 1000);
+  PinholeCamera cam;
+  cam.fx = std::nan("");
+  try {
+    seg.segment(cam, d.data(), 0.001, Vec3::UnitZ(), nullptr, s);
+    FAIL();
+  } catch (const std::invalid_argument& e) {
+    EXPECT_NE(std::string(e.what()).find("focal"), std::string::npos) << e.what();
+  }
+  EXPECT_THROW(seg.segment(PinholeCamera(), d.data(), 0.001, Vec3(0, 0, 2), nullptr, s), std::invalid_argument);
+  SegmentationParams bad;
+  bad.normal_window = 4;
+  EXPECT_THROW(SurfaceSegmenter{bad}, std::invalid_argument);
+}
+
+TEST(HooverScore, CountsEachKindOfOutcome) {
+  // Ground truth: four regions in columns 0-9, 10-19, 20-29, 30-39; machine: region 1 exact,
+  // region 2 in two halves (over), regions 3 and 4 as one (under), plus noise in another area.
+  Image<int32_t> truth, machine;
+  truth.resize(50, 10, 0);
+  machine.resize(50, 10, 0);
+  for (int v = 0; v < 10; ++v)
+    for (int u = 0; u < 50; ++u) {
+      truth(u, v) = u < 40 ? u / 10 + 1 : 0;
+      machine(u, v) = u < 10 ? 11 : u < 15 ? 12 : u < 20 ? 13 : u < 40 ? 14 : 15;
+    }
+  Image<uint8_t> all;
+  const HooverScore s = hoover_score(truth, {1, 2, 3, 4}, machine, {11, 12, 13, 14, 15}, all, 0.8);
+  EXPECT_EQ(s.correct, 1);
+  EXPECT_EQ(s.over, 1);
+  EXPECT_EQ(s.under, 1);
+  EXPECT_EQ(s.missed, 0);
+  EXPECT_EQ(s.noise, 1);
+  EXPECT_EQ(s.correct_pairs[0], 11);
+  // A region only 70 % covered is missed at T = 0.8.
+  for (int v = 0; v < 3; ++v)
+    for (int u = 0; u < 10; ++u) machine(u, v) = 0;
+  EXPECT_EQ(hoover_score(truth, {1}, machine, {11}, all, 0.8).missed, 1);
+}
+
+}  // namespace
+}  // namespace mc
