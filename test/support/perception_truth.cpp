@@ -2,8 +2,6 @@
 
 #include <algorithm>
 #include <cmath>
-#include <cstdio>
-#include <cstdlib>
 #include <map>
 
 namespace mc::test {
@@ -168,10 +166,6 @@ std::vector<double> edge_errors(const PinholeCamera& cam, const Pose& world_T_op
       for (size_t k = 0; k < poly.size(); ++k)
         best = std::min(best, segment_distance(p, flat(poly[k]), flat(poly[(k + 1) % poly.size()])));
     out.push_back(best);
-    if (getenv("EDGE_DEBUG") && best > (getenv("EDGE_MIN") ? atof(getenv("EDGE_MIN")) : 0.1))
-      std::printf("edge src %d %d -> %d %d err %.3f z %.2f world %.3f %.3f %.3f\n",
-                  surface.boundary_pixels[bi] & 0xffff, surface.boundary_pixels[bi] >> 16, u, v, best, z0,
-                  (world_T_optical * q).x(), (world_T_optical * q).y(), (world_T_optical * q).z());
   }
   return out;
 }

@@ -1,0 +1,91 @@
+// Sec. II-B: the continuous map of support surfaces. Its internal frame is the first frame's
+// camera frame; each new frame's surfaces are moved into it by the last camera pose estimate and
+// the camera's motion since (from the frames' poses), matched to the map by centroid proximity,
+// and, with at least three matches, aligned by the rigid transform that best maps them onto the
+// map's (map_alignment.hpp: centroids of whole views, planes and normals of all), matching again
+// until the matches no longer change. Matched or overlapping surfaces are fused: centroid and
+// normal by a 1/5 low-pass, boundaries by angular bins about the centroid keeping the farthest
+// point per bin (a surface already seen whole takes boundary points only from frames aligned in
+// all six directions: a frame that kept part of its pose prediction would smear the edges out);
+// the others are added. Ids are stable; the map is published in the world frame.
+#pragma once
+
+#include <cstdint>
+#include <string>
+#include <vector>
+
+#include "mc/perception/map_alignment.hpp"
+#include "mc/perception/segmentation.hpp"
+
+namespace mc {
+
+struct SurfaceMapParams {
+  int bins = 72;                 // angular bins of a boundary over 2 pi
+  double gain = 0.2;             // low-pass gain of a new observation (the paper's 1/5)
+  double match_distance = 0.25;  // [m] centroids closer than this may match
+  double match_angle = 0.25;     // [rad] ... when their normals differ by less
+  double match_offset = 0.04;    // [m] ... and each centroid lies this close to the other's plane
+  int min_matches = 1;           // matches needed to align a frame (the paper's centroid-only
+                                 // alignment needs 3; planes and normals align what they observe)
+  int max_iterations = 8;        // match-align rounds per frame
+  double max_correction = 0.25;  // [m] and [rad]: a larger alignment is refused (bad matches)
+  AlignmentWeights alignment;
+  std::string check() const;
+};
+
+struct MapSurface {
+  int64_t id = 0;
+  Vec3 centroid = Vec3::Zero();
+  Vec3 normal = Vec3::UnitZ();
+  std::vector<Vec3> boundary;  // one point per occupied bin, counter-clockwise seen from above
+  double area = 0;             // [m^2] of the boundary polygon
+  int observations = 0;
+  int64_t last_seen_utime = 0;
+  bool complete = false;  // seen at least once whole (not cut by the image border)
+};
+
+struct MapUpdate {
+  int observed = 0, matched = 0, fused = 0, added = 0;
+  int iterations = 0;           // match-align rounds
+  bool aligned = false;         // the frame was aligned to the map (else the camera pose was trusted)
+  int observed_directions = 0;  // of the 6 of the pose the matches constrained (map_alignment.hpp)
+  Pose correction;              // applied to the pose prediction, map frame
+  std::string note;             // why no alignment, when there was none
+};
+
+class SurfaceMap {
+ public:
+  explicit SurfaceMap(SurfaceMapParams params = {});
+  const SurfaceMapParams& params() const { return params_; }
+
+  // Adds a frame: `surfaces` in the camera's optical frame, `world_T_camera` the frame's pose.
+  MapUpdate update(const std::vector<Surface>& surfaces, const Pose& world_T_camera, int64_t utime);
+  void clear();
+
+  bool empty() const { return surfaces_.empty() && !initialised_; }
+  // The map in the world frame (the first frame's pose defines it).
+  std::vector<MapSurface> world_surfaces() const;
+  const std::vector<MapSurface>& surfaces() const { return surfaces_; }  // map frame
+  // The camera's pose in the world after the last update's alignment.
+  Pose world_T_camera() const { return world_T_map_ * map_T_camera_; }
+
+ private:
+  struct Observation {
+    Vec3 centroid, normal;
+    std::vector<Vec3> points;  // boundary points
+    bool complete = false;
+    double area = 0, radius = 0;
+  };
+  bool overlap(const MapSurface& m, const Observation& o, double centroid_distance) const;
+  std::vector<int> match(const std::vector<Observation>& obs) const;
+  void fuse(MapSurface& m, const Observation& o, bool pose_observed, int64_t utime);
+  void rebuild_boundary(MapSurface& m, const std::vector<Vec3>& points) const;
+
+  SurfaceMapParams params_;
+  std::vector<MapSurface> surfaces_;
+  bool initialised_ = false;
+  Pose world_T_map_, map_T_camera_, last_world_T_camera_;
+  int64_t next_id_ = 1;
+};
+
+}  // namespace mc

@@ -1,0 +1,87 @@
+#include "mc/perception/map_alignment.hpp"
+
+#include <Eigen/Cholesky>
+#include <Eigen/Eigenvalues>
+#include <sstream>
+
+namespace mc {
+
+std::string AlignmentWeights::check() const {
+  std::ostringstream e;
+  if (!(centroid_sigma > 0) || !(plane_sigma > 0) || !(normal_sigma > 0))
+    e << "centroid_sigma, plane_sigma and normal_sigma must be > 0";
+  else if (!(prior_position > 0) || !(prior_rotation > 0))
+    e << "prior_position and prior_rotation must be > 0";
+  else if (!(observed_ratio >= 1))
+    e << "observed_ratio must be >= 1";
+  return e.str();
+}
+
+Alignment align_to_map(const std::vector<SurfaceMatch>& matches, const AlignmentWeights& w) {
+  using Mat6 = Eigen::Matrix<double, 6, 6>;
+  using Vec6 = Eigen::Matrix<double, 6, 1>;
+  Alignment out;
+  if (matches.empty()) return out;
+  // Rotate about the frame centroids' mean: translation and rotation decouple.
+  Vec3 pivot = Vec3::Zero();
+  for (const SurfaceMatch& m : matches) pivot += m.frame_centroid;
+  pivot /= static_cast<double>(matches.size());
+
+  Mat3 R = Mat3::Identity();
+  Vec3 t = Vec3::Zero();  // p' = R (p - pivot) + pivot + t
+  // Position and rotation in units of their prior sigmas, so that the two compare.
+  Mat6 scale = Mat6::Zero();
+  scale.diagonal() << Vec3::Constant(w.prior_position), Vec3::Constant(w.prior_rotation);
+  double cost = 0;
+  for (int iteration = 0; iteration < 10; ++iteration) {
+    Mat6 H = Mat6::Zero();
+    Vec6 g = Vec6::Zero();
+    cost = 0;
+    auto add = [&](const Eigen::Matrix<double, Eigen::Dynamic, 6>& J, const Eigen::VectorXd& r, double sigma) {
+      const double s = 1 / (sigma * sigma);
+      H += s * J.transpose() * J;
+      g += s * J.transpose() * r;
+      cost += s * r.squaredNorm();
+    };
+    for (const SurfaceMatch& m : matches) {
+      const Vec3 d = R * (m.frame_centroid - pivot);
+      const Vec3 p = d + pivot + t;
+      // d(p)/d(t, w) for a small rotation w applied on the left: [I, -[d]x].
+      Eigen::Matrix<double, 3, 6> Jp;
+      Jp << Mat3::Identity(), -skew(d);
+      if (m.whole) add(Jp, m.map_centroid - p, w.centroid_sigma);
+      add(m.map_normal.transpose() * Jp, Eigen::VectorXd::Constant(1, m.map_normal.dot(m.map_centroid - p)),
+          w.plane_sigma);
+      const Vec3 n = R * m.frame_normal;
+      Eigen::Matrix<double, 3, 6> Jn;
+      Jn << Mat3::Zero(), -skew(n);
+      add(Jn, m.map_normal - n, w.normal_sigma);
+    }
+    // The prior holds the correction at zero along the directions the matches do not observe
+    // (information below observed_ratio times the prior's) and leaves the others to the data.
+    const Eigen::SelfAdjointEigenSolver<Mat6> eig(scale * H * scale);
+    Mat6 prior_scaled = 1e-9 * Mat6::Identity();
+    out.observed_directions = 0;
+    for (int i = 0; i < 6; ++i) {
+      if (eig.eigenvalues()(i) >= w.observed_ratio)
+        ++out.observed_directions;
+      else
+        prior_scaled += eig.eigenvectors().col(i) * eig.eigenvectors().col(i).transpose();
+    }
+    const Mat6 prior = scale.inverse() * prior_scaled * scale.inverse();
+    Vec6 x;
+    x << t, log_so3(R);
+    H += prior;
+    g -= prior * x;
+    const Vec6 step = H.ldlt().solve(g);
+    t += step.head<3>();
+    R = exp_so3(step.tail<3>()) * R;
+    if (step.norm() < 1e-12) break;
+  }
+  out.correction.R = R;
+  out.correction.p = pivot + t - R * pivot;
+  out.rms = std::sqrt(cost / (6.0 * matches.size()));
+  return out;
+}
+
+}  // namespace mc

@@ -1,0 +1,192 @@
+// Sec. II-B: the continuous map. Alignment by centroids and planes, fusion of partial views, stable ids, and
+// a camera path over the stairs whose camera poses drift.
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <map>
+#include <random>
+
+#include "mc/perception/depth_sensor_model.hpp"
+#include "mc/perception/surface_map.hpp"
+#include "mc/perception/surface_segmenter.hpp"
+#include "perception_eval.hpp"
+#include "perception_scene.hpp"
+
+namespace mc {
+namespace {
+
+// A horizontal rectangle [x0, x1] x [y0, y1] at height z as a whole (or partial) observation, in
+// the frame of a camera at `world_T_camera`.
+Surface rectangle(double x0, double x1, double y0, double y1, double z, const Pose& world_T_camera, bool whole = true) {
+  Surface s;
+  const Pose c_T_w = world_T_camera.inverse();
+  s.normal = c_T_w.R * Vec3::UnitZ();
+  s.centroid = c_T_w * Vec3(0.5 * (x0 + x1), 0.5 * (y0 + y1), z);
+  const int n = 40;
+  for (int k = 0; k < n; ++k) {
+    const double t = static_cast<double>(k) / n;
+    s.boundary_points.push_back(c_T_w * Vec3(x0 + t * (x1 - x0), y0, z));
+    s.boundary_points.push_back(c_T_w * Vec3(x1, y0 + t * (y1 - y0), z));
+    s.boundary_points.push_back(c_T_w * Vec3(x1 - t * (x1 - x0), y1, z));
+    s.boundary_points.push_back(c_T_w * Vec3(x0, y1 - t * (y1 - y0), z));
+  }
+  s.polygon = {c_T_w * Vec3(x0, y0, z), c_T_w * Vec3(x1, y0, z), c_T_w * Vec3(x1, y1, z), c_T_w * Vec3(x0, y1, z)};
+  s.area = (x1 - x0) * (y1 - y0);
+  s.touches_image_border = !whole;
+  return s;
+}
+
+Pose camera_at(double x, double yaw) {
+  Pose p;
+  p.R = Eigen::AngleAxisd(yaw, Vec3::UnitZ()).toRotationMatrix() *
+        (Eigen::AngleAxisd(-M_PI / 2, Vec3::UnitZ()) * Eigen::AngleAxisd(-M_PI / 2 - 1.0, Vec3::UnitX()))
+            .toRotationMatrix();
+  p.p = Vec3(x, 0, 1.6);
+  return p;
+}
+
+std::vector<Surface> stairs_seen_from(const Pose& true_pose) {
+  return {rectangle(0.25, 0.47, -0.35, 0.35, 0.05, true_pose), rectangle(0.47, 0.69, -0.35, 0.35, 0.10, true_pose),
+          rectangle(0.69, 0.91, -0.35, 0.35, 0.15, true_pose), rectangle(1.2, 1.6, 0.5, 0.9, 0.3, true_pose)};
+}
+
+TEST(SurfaceMap, AlignsAFrameWhosePoseJumpedAndKeepsTheIds) {
+  SurfaceMap map;
+  const Pose p0 = camera_at(0, 0);
+  map.update(stairs_seen_from(p0), p0, 0);
+  ASSERT_EQ(map.surfaces().size(), 4u);
+  // The robot moved 0.1 m forward, but the pose says 0.14 m and 0.05 rad of yaw.
+  const Pose truth = camera_at(0.1, 0), reported = camera_at(0.14, 0.05);
+  const MapUpdate u = map.update(stairs_seen_from(truth), reported, 1);
+  EXPECT_TRUE(u.aligned) << u.note;
+  EXPECT_EQ(u.matched, 4);
+  EXPECT_EQ(u.added, 0);
+  EXPECT_NEAR((map.world_T_camera().p - truth.p).norm(), 0, 1e-6);
+  EXPECT_NEAR(Eigen::AngleAxisd(map.world_T_camera().R.transpose() * truth.R).angle(), 0, 1e-6);
+  const auto world = map.world_surfaces();
+  ASSERT_EQ(world.size(), 4u);
+  for (size_t k = 0; k < 4; ++k) EXPECT_EQ(world[k].id, static_cast<int64_t>(k + 1));
+  EXPECT_NEAR((world[1].centroid - Vec3(0.58, 0, 0.10)).norm(), 0, 1e-6);
+}
+
+TEST(SurfaceMap, FusesTwoHalvesOfASurfaceIntoOne) {
+  SurfaceMap map;
+  const Pose p = camera_at(0, 0);
+  // One landing seen in two parts (cut by the image border), then whole.
+  map.update({rectangle(0.5, 0.9, -0.4, 0.0, 0.2, p, false)}, p, 0);
+  const MapUpdate u = map.update({rectangle(0.5, 0.9, -0.1, 0.4, 0.2, p, false)}, p, 1);
+  EXPECT_EQ(u.added, 0);
+  ASSERT_EQ(map.surfaces().size(), 1u);
+  const MapSurface s = map.world_surfaces()[0];
+  EXPECT_NEAR(s.area, 0.4 * 0.8, 0.01);
+  double ymin = 1e9, ymax = -1e9;
+  for (const Vec3& q : s.boundary) ymin = std::min(ymin, q.y()), ymax = std::max(ymax, q.y());
+  EXPECT_NEAR(ymin, -0.4, 1e-6);
+  EXPECT_NEAR(ymax, 0.4, 1e-6);
+  EXPECT_FALSE(s.complete);
+  map.update({rectangle(0.5, 0.9, -0.4, 0.4, 0.2, p)}, p, 2);
+  EXPECT_TRUE(map.surfaces()[0].complete);
+  EXPECT_NEAR((map.world_surfaces()[0].centroid - Vec3(0.7, 0, 0.2)).norm(), 0, 1e-6);
+}
+
+TEST(SurfaceMap, OnePlaneSeenInPartCorrectsOnlyHeightAndTilt) {
+  SurfaceMap map;
+  const Pose p0 = camera_at(0, 0);
+  map.update({rectangle(-1, 2, -1, 1, 0.0, p0, false)}, p0, 0);  // the floor, cut by the image border
+  // The robot moved 0.05 m; the pose says 0.08 m, 2 cm too high and 0.02 rad of yaw off.
+  const Pose truth = camera_at(0.05, 0);
+  Pose reported = camera_at(0.08, 0.02);
+  reported.p.z() += 0.02;
+  const MapUpdate u = map.update({rectangle(-1, 2, -1, 1, 0.0, truth, false)}, reported, 1);
+  EXPECT_TRUE(u.aligned) << u.note;
+  // A plane observes its offset and its normal's two tilts, nothing along it or about it.
+  EXPECT_EQ(u.observed_directions, 3);
+  const Pose est = map.world_T_camera();
+  EXPECT_NEAR(est.p.z(), truth.p.z(), 1e-6);
+  EXPECT_NEAR(est.p.x(), reported.p.x(), 1e-6);
+  EXPECT_NEAR(est.p.y(), reported.p.y(), 1e-6);
+  EXPECT_NEAR(Eigen::AngleAxisd(est.R.transpose() * reported.R).angle(), 0, 1e-6);
+}
+
+// Distance of q from the boundary of the rectangle [x0, x1] x [y0, y1] (in x, y).
+double rectangle_edge_distance(const Vec3& q, double x0, double x1, double y0, double y1) {
+  const double dx = std::max({x0 - q.x(), 0.0, q.x() - x1}), dy = std::max({y0 - q.y(), 0.0, q.y() - y1});
+  if (dx > 0 || dy > 0) return std::hypot(dx, dy);
+  return std::min({q.x() - x0, x1 - q.x(), q.y() - y0, y1 - q.y()});
+}
+
+class SurfaceMapDrift : public ::testing::TestWithParam<unsigned> {};
+
+TEST_P(SurfaceMapDrift, CameraPathOverTheStairsKeepsEdgesWithinOneCentimetre) {
+  const std::string cfg = MC_CONFIG_DIR;
+  const DepthSensorModel sensor;
+  const DepthMultipliers mult = test::learn_flat_floor_multipliers(cfg, sensor);
+  test::PerceptionScene ps = test::PerceptionScene::load(cfg, "stairs_paper");
+  const PinholeCamera cam = PinholeCamera::from_fov(640, 480, test::kXtionHfov);
+  SurfaceSegmenter seg;
+  SurfaceMap map;
+  DepthRenderer renderer;
+  std::mt19937 rng(GetParam());
+  std::normal_distribution<double> step(0.0, 1.0);
+  Pose drift;  // random walk: 5 mm and 3 mrad of yaw per frame
+  const struct {
+    const char* name;
+    double x0, x1, y0, y1, z;
+  } treads[] = {{"step_1", 0.25, 0.47, -0.35, 0.35, 0.05},
+                {"step_2", 0.47, 0.69, -0.35, 0.35, 0.10},
+                {"step_3", 0.69, 0.91, -0.35, 0.35, 0.15}};
+  std::map<std::string, int64_t> id_of;
+  const int frames = 40;
+  double drift_max = 0;
+  for (int f = 0; f < frames; ++f) {
+    // Walking up to the stairs and looking around: 0.3 m forward, the neck nodding.
+    ps.pose_robot(Vec3(0.3 * f / frames, 0.05 * std::sin(0.3 * f), 0), 0.25 * std::sin(0.2 * f),
+                  0.15 * std::sin(0.13 * f));
+    DepthView view;
+    renderer.render(cam, ps.camera_pose, ps.primitives, view);
+    std::vector<uint16_t> mm;
+    sensor.apply(cam, view, 500 + f, 0.001, mm);
+    // The robot's pose estimate drifts; the map only knows the drifting pose.
+    if (f > 0 && !getenv("NO_DRIFT")) {
+      drift.p += 0.005 * Vec3(step(rng), step(rng), 0.25 * step(rng));
+      drift.R = Eigen::AngleAxisd(0.003 * step(rng), Vec3::UnitZ()).toRotationMatrix() * drift.R;
+    }
+    drift_max = std::max(drift_max, drift.p.norm());
+    const Pose reported = drift * ps.camera_pose;
+    std::vector<Surface> surfaces;
+    seg.segment(cam, mm.data(), 0.001, reported.R.transpose() * Vec3::UnitZ(), &mult, surfaces);
+    map.update(surfaces, reported, f);
+    // Each tread keeps its id once it is in the map.
+    for (const auto& t : treads) {
+      const Vec3 c(0.5 * (t.x0 + t.x1), 0.5 * (t.y0 + t.y1), t.z);
+      for (const MapSurface& m : map.world_surfaces()) {
+        if ((m.centroid - c).norm() > 0.08) continue;
+        if (!id_of.count(t.name)) id_of[t.name] = m.id;
+        EXPECT_EQ(m.id, id_of[t.name]) << t.name << " at frame " << f;
+      }
+    }
+  }
+  EXPECT_GT(drift_max, 0.03) << "the drift must be large enough to matter";
+  for (const auto& t : treads) {
+    ASSERT_TRUE(id_of.count(t.name)) << t.name << " never mapped";
+    const MapSurface* found = nullptr;
+    const auto world = map.world_surfaces();
+    for (const MapSurface& m : world)
+      if (m.id == id_of[t.name]) found = &m;
+    ASSERT_NE(found, nullptr);
+    EXPECT_TRUE(found->complete) << t.name;
+    double worst = 0;
+    for (const Vec3& q : found->boundary) worst = std::max(worst, rectangle_edge_distance(q, t.x0, t.x1, t.y0, t.y1));
+    std::printf("%s: id %lld, %d views, %zu boundary points, worst edge error %.1f mm, height %.1f mm off\n", t.name,
+                static_cast<long long>(found->id), found->observations, found->boundary.size(), worst * 1e3,
+                (found->centroid.z() - t.z) * 1e3);
+    EXPECT_LT(worst, 0.01) << t.name;
+    EXPECT_NEAR(found->centroid.z(), t.z, 0.01) << t.name;
+  }
+}
+
+// Three drift walks (seeds of the random walk).
+INSTANTIATE_TEST_SUITE_P(Seeds, SurfaceMapDrift, ::testing::Values(5u, 11u, 23u));
+
+}  // namespace
+}  // namespace mc
