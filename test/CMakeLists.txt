@@ -197,7 +197,7 @@ add_library(mc_perception_scene STATIC support/perception_scene.cpp support/perc
 target_include_directories(mc_perception_scene PUBLIC support)
 target_link_libraries(mc_perception_scene PUBLIC mc_perception mc_sim)
 add_executable(test_perception perception/test_depth_rendering.cpp perception/test_segmentation_stages.cpp
-  perception/test_perception_scenes.cpp perception/test_surface_map.cpp)
+  perception/test_perception_scenes.cpp perception/test_surface_map.cpp perception/test_obstacle_grid.cpp)
 target_link_libraries(test_perception PRIVATE mc_perception_scene GTest::gtest_main)
 target_compile_definitions(test_perception PRIVATE MC_CONFIG_DIR="${MC_CONFIG_DIR}")
 gtest_discover_tests(test_perception DISCOVERY_MODE PRE_TEST)

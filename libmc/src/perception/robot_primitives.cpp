@@ -1,5 +1,7 @@
 #include "mc/perception/robot_primitives.hpp"
 
+#include <cmath>
+
 namespace mc {
 
 void robot_primitives(const Model& model, const Data& data, int first_id, double padding,
@@ -25,6 +27,19 @@ void robot_primitives(const Model& model, const Data& data, int first_id, double
     }
     out.push_back(p);
   }
+}
+
+bool contains(const RenderPrimitive& p, const Vec3& point, double padding) {
+  const Vec3 q = p.pose.R.transpose() * (point - p.pose.p);
+  switch (p.type) {
+    case RenderPrimitive::Type::kBox:
+      return std::fabs(q.x()) <= 0.5 * p.size.x() + padding && std::fabs(q.y()) <= 0.5 * p.size.y() + padding &&
+             std::fabs(q.z()) <= 0.5 * p.size.z() + padding;
+    case RenderPrimitive::Type::kCylinder:
+      return std::hypot(q.x(), q.y()) <= p.size.x() + padding && std::fabs(q.z()) <= 0.5 * p.size.z() + padding;
+    case RenderPrimitive::Type::kSphere: return q.norm() <= p.size.x() + padding;
+  }
+  return false;
 }
 
 }  // namespace mc

@@ -14,4 +14,7 @@ namespace mc {
 void robot_primitives(const Model& model, const Data& data, int first_id, double padding,
                       std::vector<RenderPrimitive>& out);
 
+// Is the world point inside the primitive inflated by `padding` [m]? (The self filter.)
+bool contains(const RenderPrimitive& primitive, const Vec3& point, double padding = 0.0);
+
 }  // namespace mc
