@@ -196,8 +196,17 @@ gtest_discover_tests(test_stairs_climb_udp DISCOVERY_MODE PRE_TEST TEST_PREFIX u
 add_library(mc_perception_scene STATIC support/perception_scene.cpp support/perception_truth.cpp support/perception_eval.cpp)
 target_include_directories(mc_perception_scene PUBLIC support)
 target_link_libraries(mc_perception_scene PUBLIC mc_perception mc_sim)
+# PCL's organized plane extraction: the perception benchmark's baseline (PCL stays in its .cpp).
+find_package(PCL 1.13 REQUIRED COMPONENTS common features segmentation)
+add_library(mc_pcl_plane_baseline STATIC support/pcl_plane_baseline.cpp)
+target_include_directories(mc_pcl_plane_baseline PUBLIC support)
+target_link_libraries(mc_pcl_plane_baseline PUBLIC mc_perception Eigen3::Eigen PRIVATE pcl_common pcl_features pcl_segmentation)
 add_executable(test_perception perception/test_depth_rendering.cpp perception/test_segmentation_stages.cpp
   perception/test_perception_scenes.cpp perception/test_surface_map.cpp perception/test_obstacle_grid.cpp)
 target_link_libraries(test_perception PRIVATE mc_perception_scene GTest::gtest_main)
 target_compile_definitions(test_perception PRIVATE MC_CONFIG_DIR="${MC_CONFIG_DIR}")
 gtest_discover_tests(test_perception DISCOVERY_MODE PRE_TEST)
+add_executable(test_pcl_baseline perception/test_pcl_baseline.cpp)
+target_link_libraries(test_pcl_baseline PRIVATE mc_perception_scene mc_pcl_plane_baseline GTest::gtest_main)
+target_compile_definitions(test_pcl_baseline PRIVATE MC_CONFIG_DIR="${MC_CONFIG_DIR}")
+gtest_discover_tests(test_pcl_baseline DISCOVERY_MODE PRE_TEST)

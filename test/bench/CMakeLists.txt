@@ -58,6 +58,13 @@ target_include_directories(bench_climb PRIVATE ${PROJECT_SOURCE_DIR}/test/contro
 target_compile_definitions(bench_climb PRIVATE MC_CONFIG_DIR="${MC_CONFIG_DIR}")
 mc_benchmark(lines $<TARGET_FILE:bench_climb>)
 
+# Perception (Sec. II): our segmentation against PCL's organized plane extraction, the map, the camera
+add_executable(bench_perception bench_perception.cpp)
+target_link_libraries(bench_perception PRIVATE mc_perception_scene mc_pcl_plane_baseline ${OPENCV_CORE_LIBRARY})
+target_include_directories(bench_perception SYSTEM PRIVATE ${OPENCV_INCLUDE_DIR})
+target_compile_definitions(bench_perception PRIVATE MC_CONFIG_DIR="${MC_CONFIG_DIR}")
+mc_benchmark(lines $<TARGET_FILE:bench_perception>)
+
 # the largest packet loss the balancing robot survives, over two network namespaces (root)
 mc_benchmark(lines env MC_ROOT=${PROJECT_SOURCE_DIR} MC_BUILD_DIR=${PROJECT_BINARY_DIR}
   MC_TEST_LOSS_NETNS=$<TARGET_FILE:test_loss_netns> bash ${CMAKE_CURRENT_SOURCE_DIR}/loss_survived.sh)
