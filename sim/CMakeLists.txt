@@ -1,2 +1,3 @@
 add_subdirectory(bullet_model)
 add_subdirectory(bullet_sim)
+add_subdirectory(camera_sim)

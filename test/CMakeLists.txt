@@ -206,6 +206,18 @@ add_executable(test_perception perception/test_depth_rendering.cpp perception/te
 target_link_libraries(test_perception PRIVATE mc_perception_scene GTest::gtest_main)
 target_compile_definitions(test_perception PRIVATE MC_CONFIG_DIR="${MC_CONFIG_DIR}")
 gtest_discover_tests(test_perception DISCOVERY_MODE PRE_TEST)
+add_executable(test_convert_perception convert/test_perception_messages.cpp)
+target_link_libraries(test_convert_perception PRIVATE mc_convert GTest::gtest_main)
+gtest_discover_tests(test_convert_perception DISCOVERY_MODE PRE_TEST)
+add_executable(test_perception_udp integration/test_perception_udp.cpp)
+target_link_libraries(test_perception_udp PRIVATE mc_lcmtypes GTest::gtest_main)
+target_include_directories(test_perception_udp PRIVATE support)
+target_compile_definitions(test_perception_udp PRIVATE MC_CONFIG_DIR="${MC_CONFIG_DIR}"
+  MC_BULLET_SIM="$<TARGET_FILE:bullet_sim>" MC_CAMERA_SIM="$<TARGET_FILE:camera_sim>"
+  MC_SURFACE_MAPPER="$<TARGET_FILE:surface_mapper>" MC_MODEL_PUBLISHER="$<TARGET_FILE:model_publisher>"
+  MC_BUILD_DIR="${PROJECT_BINARY_DIR}" MC_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+add_dependencies(test_perception_udp bullet_sim camera_sim surface_mapper model_publisher mc_calibrate_depth)
+gtest_discover_tests(test_perception_udp DISCOVERY_MODE PRE_TEST TEST_PREFIX udp. PROPERTIES TIMEOUT 120)
 add_executable(test_pcl_baseline perception/test_pcl_baseline.cpp)
 target_link_libraries(test_pcl_baseline PRIVATE mc_perception_scene mc_pcl_plane_baseline GTest::gtest_main)
 target_compile_definitions(test_pcl_baseline PRIVATE MC_CONFIG_DIR="${MC_CONFIG_DIR}")

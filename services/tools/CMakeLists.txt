@@ -6,3 +6,6 @@ target_link_libraries(mc_report PRIVATE mc_convert)
 
 add_executable(mc_fuzz mc_fuzz.cpp)
 target_link_libraries(mc_fuzz PRIVATE mc_lcmtypes)
+
+add_executable(mc_calibrate_depth mc_calibrate_depth.cpp)
+target_link_libraries(mc_calibrate_depth PRIVATE mc_convert mc_perception)

@@ -2,27 +2,17 @@
 
 #include <cstdio>
 
+#include "mc/perception/depth_calibration.hpp"
 #include "mc/perception/surface_segmenter.hpp"
 #include "perception_scene.hpp"
 #include "perception_truth.hpp"
 
 namespace mc::test {
 
-namespace {
-
-Image<float> to_metres(const std::vector<uint16_t>& mm, int w, int h) {
-  Image<float> out;
-  out.resize(w, h);
-  for (size_t i = 0; i < mm.size(); ++i) out.data[i] = mm[i] * 0.001f;
-  return out;
-}
-
-}  // namespace
-
 DepthMultipliers learn_flat_floor_multipliers(const std::string& config_dir, const DepthSensorModel& sensor,
                                               int frames_per_pose) {
   const PinholeCamera cam = PinholeCamera::from_fov(640, 480, kXtionHfov);
-  MultiplierLearner learner(cam.width, cam.height, 8, {0.5, 1.5, 2.5, 3.5, 4.5});
+  DepthCalibration calibration(cam);
   PerceptionScene flat = PerceptionScene::load(config_dir, "flat");
   DepthRenderer renderer;
   DepthView view;
@@ -32,17 +22,13 @@ DepthMultipliers learn_flat_floor_multipliers(const std::string& config_dir, con
     for (double crouch : {0.0, -0.3}) {
       flat.pose_robot(Vec3(0, 0, crouch), pitch);
       renderer.render(cam, flat.camera_pose, flat.primitives, view);
-      Image<float> truth;
-      truth.resize(cam.width, cam.height);
-      for (size_t i = 0; i < view.depth.size(); ++i)
-        truth.data[i] = SurfaceLabel::id(view.label[i]) < kRobotId ? view.depth[i] : 0.0f;  // known surfaces only
       for (int k = 0; k < frames_per_pose; ++k) {
         sensor.apply(cam, view, frame++, 0.001, mm);
-        learner.add(to_metres(mm, cam.width, cam.height), truth);
+        calibration.add(mm.data(), 0.001, flat.camera_pose, flat.primitives, kRobotId);
       }
     }
   }
-  return learner.result();
+  return calibration.result();
 }
 
 std::vector<ViewScore> score_scenes(const std::string& config_dir, const DepthSensorModel& sensor,

@@ -1,0 +1,16 @@
+# surface_mapper: Sec. II on the head camera's depth images.
+multipliers: ''           # CLAMS multipliers, relative to this file ('' = none); `scripts/mc calibrate`
+                          # writes ../robots/toro/depth_multipliers.txt
+queue: latest             # latest: drop frames while busy (live); all: every frame in order (replay)
+max_queue: 64
+max_state_age: 0.05       # [s] self filter: the robot's state within this of the image
+segmentation: {normal_window: 7, flood_angle: 0.10, min_cluster_fraction: 0.01, max_tilt: 0.35}
+map: {bins: 72, gain: 0.2, match_distance: 0.25, match_angle: 0.25, max_correction: 0.25}
+obstacles:
+  enabled: true
+  every: 3                # insert every 3rd frame (10 Hz)
+  publish_every: 15       # OBSTACLE_MAP at 2 Hz
+  resolution: 0.05        # [m]
+  size: [6.0, 6.0, 2.5]   # [m] centred on the first camera
+  z_min: -0.25            # [m]
+  self_padding: 0.03      # [m]

@@ -1,0 +1,339 @@
+// surface_mapper: depth images to the map of flat support surfaces (Sec. II) and obstacles.
+//   in:  CAMERA_DEPTH; ROBOT_MODEL and EST_ROBOT_STATE for the self filter (optional)
+//   out: SURFACE_MAP (world frame, stable ids), OBSTACLE_MAP (voxels), MC_STATUS
+// A worker thread segments (SurfaceSegmenter), maps (SurfaceMap) and fills the obstacle grid
+// (ObstacleGrid); the LCM thread hands it frames and publishes what it made. queue: latest hands
+// over only the newest frame (a live camera: frames that arrive while one is processed are
+// dropped and counted on MC_STATUS); queue: all keeps every frame in order (replay, tests: the
+// same log gives the same map).
+#include <condition_variable>
+#include <deque>
+#include <mutex>
+#include <thread>
+
+#include "mc/convert/geometry.hpp"
+#include "mc/convert/perception.hpp"
+#include "mc/convert/robot_state.hpp"
+#include "mc/model/kinematics.hpp"
+#include "mc/model/urdf_loader.hpp"
+#include "mc/perception/robot_primitives.hpp"
+#include "mc/perception/surface_segmenter.hpp"
+#include "mc/robot_model_t.hpp"
+#include "mc/robot_state_t.hpp"
+#include "mc/runtime/service.hpp"
+
+namespace {
+
+using mc::rt::Service;
+
+mc::rt::ConfigSchema schema() {
+  mc::rt::ConfigSchema s;
+  s.add("multipliers", std::string(),
+        "CLAMS depth multipliers file, relative to this file ('' = none; `scripts/mc calibrate` writes it)");
+  s.add("queue", std::string("latest"), "latest (drop frames while busy) or all (every frame, in order)");
+  s.add("max_queue", int64_t{64}, "frames held at most with queue: all (the oldest is dropped)", 1.0, 10000.0);
+  s.add("max_state_age", 0.05, "[s] the self filter uses the robot's state within this of the image time", 0.0);
+  s.add("segmentation.normal_window", int64_t{7}, "[px] box of the normals' means (odd)", 3.0, 31.0);
+  s.add("segmentation.flood_angle", 0.10, "[rad] Alg. 1: neighbours' normals within this", 0.01, 1.5);
+  s.add("segmentation.min_cluster_fraction", 0.01, "of the image's pixels, for a cluster of interest", 1e-5, 0.5);
+  s.add("segmentation.max_tilt", 0.35, "[rad] of a support surface from horizontal", 0.01, 1.5);
+  s.add("map.bins", int64_t{72}, "angular bins of a fused boundary", 8.0, 4096.0);
+  s.add("map.gain", 0.2, "low-pass gain of a new observation (the paper's 1/5)", 0.01, 1.0);
+  s.add("map.match_distance", 0.25, "[m] centroids closer may match", 0.001);
+  s.add("map.match_angle", 0.25, "[rad] normals closer may match", 0.001, 3.14);
+  s.add("map.max_correction", 0.25, "[m] and [rad]: a larger alignment is refused", 0.001);
+  s.add("obstacles.enabled", true, "fill and publish OBSTACLE_MAP");
+  s.add("obstacles.every", int64_t{3}, "insert every n-th frame into the grid", 1.0, 1000.0);
+  s.add("obstacles.publish_every", int64_t{15}, "publish OBSTACLE_MAP every n-th frame", 1.0, 1000.0);
+  s.add("obstacles.resolution", 0.05, "[m] voxel edge", 0.005, 1.0);
+  s.add("obstacles.size", std::vector<double>{6.0, 6.0, 2.5}, "[m] of the grid, centred on the first camera");
+  s.add("obstacles.z_min", -0.25, "[m] world height of the grid's floor");
+  s.add("obstacles.self_padding", 0.03, "[m] inflation of the robot's links for the self filter", 0.0);
+  return s;
+}
+
+struct Job {
+  mc::depth_image_t image;
+  std::shared_ptr<const mc::Model> model;
+  std::optional<mc::robot_state_t> state;  // for the self filter
+};
+
+struct Output {
+  std::optional<mc::surface_map_t> surfaces;
+  std::optional<mc::obstacle_map_t> obstacles;
+  std::string problem;  // reported on MC_STATUS
+};
+
+class Mapper {
+ public:
+  Mapper(mc::SegmentationParams seg, mc::SurfaceMapParams map, mc::ObstacleGridParams grid, bool obstacles,
+         int obstacles_every, int publish_every, mc::DepthMultipliers multipliers)
+      : segmenter_(seg),
+        map_(map),
+        grid_(grid),
+        obstacles_(obstacles),
+        obstacles_every_(obstacles_every),
+        publish_every_(publish_every),
+        multipliers_(std::move(multipliers)) {}
+
+  // One frame; throws nothing: problems come back in Output::problem.
+  Output process(const Job& job) {
+    Output out;
+    const mc::depth_image_t& m = job.image;
+    mc::PinholeCamera cam;
+    if (std::string err = mc::convert::from_msg(m, cam, depth_); !err.empty()) {
+      out.problem = "CAMERA_DEPTH at " + std::to_string(m.utime) + " refused: " + err;
+      return out;
+    }
+    const mc::DepthMultipliers* mult = nullptr;
+    if (!multipliers_.empty()) {
+      if (multipliers_.width() == cam.width && multipliers_.height() == cam.height)
+        mult = &multipliers_;
+      else
+        out.problem = "depth multipliers are for " + std::to_string(multipliers_.width()) + "x" +
+                      std::to_string(multipliers_.height()) + ", the image is " + std::to_string(cam.width) + "x" +
+                      std::to_string(cam.height) + ": not undistorted";
+    }
+    const mc::Pose world_T_camera = mc::convert::to_pose(m.camera_pose);
+    try {
+      segmenter_.segment(cam, depth_.data(), m.depth_unit, world_T_camera.R.transpose() * mc::Vec3::UnitZ(), mult,
+                         surfaces_);
+    } catch (const std::exception& e) {
+      out.problem = "CAMERA_DEPTH at " + std::to_string(m.utime) + " refused: " + e.what();
+      return out;
+    }
+    const mc::MapUpdate up = map_.update(surfaces_, world_T_camera, m.utime);
+    last_update_ = up;
+    out.surfaces = mc::convert::to_msg(map_.world_surfaces(), m.utime);
+    ++frames_;
+    if (obstacles_ && (frames_ - 1) % obstacles_every_ == 0) insert_obstacles(job, world_T_camera, out);
+    if (obstacles_ && (frames_ - 1) % publish_every_ == 0) out.obstacles = mc::convert::to_msg(grid_, m.utime);
+    return out;
+  }
+
+  const mc::MapUpdate& last_update() const { return last_update_; }
+  size_t map_size() const { return map_.surfaces().size(); }
+
+ private:
+  void insert_obstacles(const Job& job, const mc::Pose& world_T_camera, Output& out) {
+    // The self filter: the robot's links at the state nearest the image.
+    robot_.clear();
+    if (job.model && job.state) {
+      try {
+        if (const std::string err = mc::convert::check_joints(*job.model, *job.state); !err.empty())
+          throw std::invalid_argument(err);
+        mc::Data data(*job.model);
+        mc::forward_kinematics(*job.model, data, mc::convert::to_state(*job.model, *job.state).config);
+        mc::robot_primitives(*job.model, data, 0, 0.0, robot_);
+      } catch (const std::exception& e) {
+        out.problem = std::string("self filter off for this frame: ") + e.what();
+      }
+    }
+    support_.clear();
+    labels_.clear();
+    mc::add_support_planes(surfaces_, world_T_camera, support_);
+    for (const mc::Surface& s : surfaces_) labels_.push_back(s.label);
+    for (const mc::MapSurface& s : map_.world_surfaces()) {
+      double r = 0;
+      for (const mc::Vec3& q : s.boundary) r = std::max(r, (q - s.centroid).norm());
+      support_.push_back({s.centroid, s.normal, r});
+    }
+    grid_.insert(segmenter_.cloud(), segmenter_.normals(), segmenter_.labels(), labels_, support_, world_T_camera,
+                 robot_);
+  }
+
+  mc::SurfaceSegmenter segmenter_;
+  mc::SurfaceMap map_;
+  mc::ObstacleGrid grid_;
+  bool obstacles_;
+  int obstacles_every_, publish_every_;
+  mc::DepthMultipliers multipliers_;
+  std::vector<uint16_t> depth_;
+  std::vector<mc::Surface> surfaces_;
+  std::vector<mc::RenderPrimitive> robot_;
+  std::vector<mc::SupportPlane> support_;
+  std::vector<int32_t> labels_;
+  mc::MapUpdate last_update_;
+  int64_t frames_ = 0;
+};
+
+// The worker thread and its two hand-overs.
+class Worker {
+ public:
+  Worker(Mapper& mapper, bool keep_all, size_t max_queue) : mapper_(mapper), keep_all_(keep_all), max_(max_queue) {
+    thread_ = std::thread([this] { loop(); });
+  }
+  ~Worker() {
+    {
+      std::lock_guard<std::mutex> l(mu_);
+      stop_ = true;
+    }
+    cv_.notify_all();
+    thread_.join();
+  }
+  void submit(Job job) {
+    {
+      std::lock_guard<std::mutex> l(mu_);
+      if (!keep_all_) {
+        dropped_ += static_cast<int64_t>(jobs_.size());
+        jobs_.clear();
+      } else if (jobs_.size() >= max_) {
+        jobs_.pop_front();
+        ++dropped_;
+      }
+      jobs_.push_back(std::move(job));
+    }
+    cv_.notify_one();
+  }
+  std::vector<Output> take() {
+    std::lock_guard<std::mutex> l(mu_);
+    std::vector<Output> out;
+    out.swap(outbox_);
+    return out;
+  }
+  struct Stats {
+    int64_t processed = 0, dropped = 0;
+    double last_ms = 0;
+    int observed = 0, map_size = 0, observed_directions = 0;
+    bool aligned = false;
+  };
+  Stats stats() {
+    std::lock_guard<std::mutex> l(mu_);
+    return {processed_, dropped_, last_ms_, observed_, map_size_, observed_directions_, aligned_};
+  }
+
+ private:
+  void loop() {
+    for (;;) {
+      Job job;
+      {
+        std::unique_lock<std::mutex> l(mu_);
+        cv_.wait(l, [&] { return stop_ || !jobs_.empty(); });
+        if (stop_) return;
+        job = std::move(jobs_.front());
+        jobs_.pop_front();
+      }
+      const auto t0 = std::chrono::steady_clock::now();
+      Output out = mapper_.process(job);
+      const double ms = std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count();
+      std::lock_guard<std::mutex> l(mu_);
+      ++processed_;
+      last_ms_ = ms;
+      observed_ = mapper_.last_update().observed;
+      aligned_ = mapper_.last_update().aligned;
+      observed_directions_ = mapper_.last_update().observed_directions;
+      map_size_ = static_cast<int>(mapper_.map_size());
+      outbox_.push_back(std::move(out));
+    }
+  }
+
+  Mapper& mapper_;
+  bool keep_all_;
+  size_t max_;
+  std::mutex mu_;
+  std::condition_variable cv_;
+  std::deque<Job> jobs_;
+  std::vector<Output> outbox_;
+  bool stop_ = false;
+  int64_t processed_ = 0, dropped_ = 0;
+  double last_ms_ = 0;
+  int observed_ = 0, map_size_ = 0, observed_directions_ = 0;
+  bool aligned_ = false;
+  std::thread thread_;
+};
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  return mc::rt::run_service(
+      {"surface_mapper", "Depth images (CAMERA_DEPTH) to the support surface map (SURFACE_MAP) and OBSTACLE_MAP."},
+      schema(), argc, argv, [](Service& svc) {
+        const mc::rt::Config& c = svc.config();
+        mc::SegmentationParams seg;
+        seg.normal_window = static_cast<int>(c.get<int64_t>("segmentation.normal_window"));
+        seg.flood_angle = c.get<double>("segmentation.flood_angle");
+        seg.min_cluster_fraction = c.get<double>("segmentation.min_cluster_fraction");
+        seg.max_tilt = c.get<double>("segmentation.max_tilt");
+        mc::SurfaceMapParams map;
+        map.bins = static_cast<int>(c.get<int64_t>("map.bins"));
+        map.gain = c.get<double>("map.gain");
+        map.match_distance = c.get<double>("map.match_distance");
+        map.match_angle = c.get<double>("map.match_angle");
+        map.max_correction = c.get<double>("map.max_correction");
+        mc::ObstacleGridParams grid;
+        grid.resolution = c.get<double>("obstacles.resolution");
+        const std::vector<double> size = c.get<std::vector<double>>("obstacles.size");
+        if (size.size() != 3)
+          throw std::runtime_error("obstacles.size must have 3 entries, not " + std::to_string(size.size()));
+        grid.size = mc::Vec3(size[0], size[1], size[2]);
+        grid.z_min = c.get<double>("obstacles.z_min");
+        grid.self_padding = c.get<double>("obstacles.self_padding");
+        const std::string queue = c.get<std::string>("queue");
+        if (queue != "latest" && queue != "all")
+          throw std::runtime_error("queue must be latest or all, not '" + queue + "'");
+        mc::DepthMultipliers multipliers;
+        if (!c.get<std::string>("multipliers").empty()) {
+          const std::string path = c.path("multipliers");
+          multipliers = mc::DepthMultipliers::load(path);  // a missing or broken file stops us, naming it
+          svc.log().info("depth multipliers from " + path);
+        } else {
+          svc.log().warn("no depth multipliers: depth is not undistorted (scripts/mc calibrate makes them)");
+        }
+        Mapper mapper(seg, map, grid, c.get<bool>("obstacles.enabled"),
+                      static_cast<int>(c.get<int64_t>("obstacles.every")),
+                      static_cast<int>(c.get<int64_t>("obstacles.publish_every")), std::move(multipliers));
+        Worker worker(mapper, queue == "all", static_cast<size_t>(c.get<int64_t>("max_queue")));
+
+        std::shared_ptr<const mc::Model> model;
+        std::string model_hash;
+        std::deque<mc::robot_state_t> states;  // the last ~0.2 s, for the state nearest an image
+        const double max_state_age = c.get<double>("max_state_age");
+        svc.subscribe<mc::robot_model_t>(
+            mc::channels::ROBOT_MODEL, [&](const mc::robot_model_t& m, const mc::rt::Received&) {
+              if (model && m.content_hash == model_hash) return;
+              try {
+                model = std::make_shared<const mc::Model>(mc::load_urdf_string(m.urdf, "ROBOT_MODEL " + m.robot_name));
+                model_hash = m.content_hash;
+              } catch (const std::exception& e) {
+                svc.report(std::string("ROBOT_MODEL refused (self filter off): ") + e.what());
+              }
+            });
+        svc.subscribe<mc::robot_state_t>(
+            mc::channels::EST_ROBOT_STATE, [&](const mc::robot_state_t& s, const mc::rt::Received&) {
+              if (!states.empty() && s.utime < states.back().utime) states.clear();  // a new run
+              states.push_back(s);
+              while (states.size() > 1 && states.back().utime - states.front().utime > 200000) states.pop_front();
+            });
+        svc.subscribe<mc::depth_image_t>(
+            mc::channels::CAMERA_DEPTH, [&](const mc::depth_image_t& m, const mc::rt::Received&) {
+              Job job;
+              job.image = m;
+              job.model = model;
+              const mc::robot_state_t* best = nullptr;
+              for (const auto& s : states)
+                if (!best || std::llabs(s.utime - m.utime) < std::llabs(best->utime - m.utime)) best = &s;
+              if (best && std::llabs(best->utime - m.utime) <= static_cast<int64_t>(max_state_age * 1e6))
+                job.state = *best;
+              worker.submit(std::move(job));
+            });
+        svc.every(0.002, [&] {
+          for (Output& o : worker.take()) {
+            if (!o.problem.empty()) svc.report(o.problem);
+            if (o.surfaces) svc.publish(mc::channels::SURFACE_MAP, *o.surfaces);
+            if (o.obstacles) svc.publish(mc::channels::OBSTACLE_MAP, *o.obstacles);
+          }
+        });
+        svc.every(1.0, [&] {
+          const Worker::Stats s = worker.stats();
+          if (svc.state() != Service::State::kOk || s.processed == 0) return;
+          char line[256];
+          std::snprintf(
+              line, sizeof line, "%lld frames, %lld dropped; last: %d surfaces seen, %d mapped, %s, %.1f ms",
+              static_cast<long long>(s.processed), static_cast<long long>(s.dropped), s.observed, s.map_size,
+              s.aligned ? ("aligned in " + std::to_string(s.observed_directions) + " of 6").c_str() : "pose trusted",
+              s.last_ms);
+          svc.set_state(Service::State::kOk, line);
+        });
+        return svc.run();
+      });
+}
