@@ -4,6 +4,8 @@ multipliers: ''           # CLAMS multipliers, relative to this file ('' = none)
 queue: latest             # latest: drop frames while busy (live); all: every frame in order (replay)
 max_queue: 64
 max_state_age: 0.05       # [s] self filter: the robot's state within this of the image
+max_camera_speed: 3.0     # [m/s] faster between two frames: the pose jumped, the frame is skipped
+max_camera_turn_rate: 6.0 # [rad/s]
 segmentation: {normal_window: 7, flood_angle: 0.10, min_cluster_fraction: 0.01, max_tilt: 0.35}
 map: {bins: 72, gain: 0.2, match_distance: 0.25, match_angle: 0.25, max_correction: 0.25}
 obstacles:

@@ -6,6 +6,7 @@
 // over only the newest frame (a live camera: frames that arrive while one is processed are
 // dropped and counted on MC_STATUS); queue: all keeps every frame in order (replay, tests: the
 // same log gives the same map).
+#include <algorithm>
 #include <condition_variable>
 #include <deque>
 #include <mutex>
@@ -33,6 +34,8 @@ mc::rt::ConfigSchema schema() {
   s.add("queue", std::string("latest"), "latest (drop frames while busy) or all (every frame, in order)");
   s.add("max_queue", int64_t{64}, "frames held at most with queue: all (the oldest is dropped)", 1.0, 10000.0);
   s.add("max_state_age", 0.05, "[s] the self filter uses the robot's state within this of the image time", 0.0);
+  s.add("max_camera_speed", 3.0, "[m/s] a camera pose moving faster between frames jumped: the frame is skipped", 0.01);
+  s.add("max_camera_turn_rate", 6.0, "[rad/s] likewise for its rotation", 0.01);
   s.add("segmentation.normal_window", int64_t{7}, "[px] box of the normals' means (odd)", 3.0, 31.0);
   s.add("segmentation.flood_angle", 0.10, "[rad] Alg. 1: neighbours' normals within this", 0.01, 1.5);
   s.add("segmentation.min_cluster_fraction", 0.01, "of the image's pixels, for a cluster of interest", 1e-5, 0.5);
@@ -67,14 +70,17 @@ struct Output {
 class Mapper {
  public:
   Mapper(mc::SegmentationParams seg, mc::SurfaceMapParams map, mc::ObstacleGridParams grid, bool obstacles,
-         int obstacles_every, int publish_every, mc::DepthMultipliers multipliers)
+         int obstacles_every, int publish_every, mc::DepthMultipliers multipliers, double max_speed,
+         double max_turn_rate)
       : segmenter_(seg),
         map_(map),
         grid_(grid),
         obstacles_(obstacles),
         obstacles_every_(obstacles_every),
         publish_every_(publish_every),
-        multipliers_(std::move(multipliers)) {}
+        multipliers_(std::move(multipliers)),
+        max_speed_(max_speed),
+        max_turn_rate_(max_turn_rate) {}
 
   // One frame; throws nothing: problems come back in Output::problem.
   Output process(const Job& job) {
@@ -85,16 +91,41 @@ class Mapper {
       out.problem = "CAMERA_DEPTH at " + std::to_string(m.utime) + " refused: " + err;
       return out;
     }
-    const mc::DepthMultipliers* mult = nullptr;
-    if (!multipliers_.empty()) {
-      if (multipliers_.width() == cam.width && multipliers_.height() == cam.height)
-        mult = &multipliers_;
-      else
-        out.problem = "depth multipliers are for " + std::to_string(multipliers_.width()) + "x" +
-                      std::to_string(multipliers_.height()) + ", the image is " + std::to_string(cam.width) + "x" +
-                      std::to_string(cam.height) + ": not undistorted";
+    const std::string at = "CAMERA_DEPTH at " + std::to_string(m.utime) + " us";
+    if (std::none_of(depth_.begin(), depth_.end(), [](uint16_t d) { return d != 0; })) {
+      out.problem = at + " has no returns (covered, or nothing in range): map unchanged";
+      return out;
     }
     const mc::Pose world_T_camera = mc::convert::to_pose(m.camera_pose);
+    // A pose that jumps between two frames is not the camera moving: skip the frame, and take
+    // the new pose as the reference of the motion from here (the alignment corrects the rest).
+    if (last_pose_) {
+      const double dt = std::max(1e-3, 1e-6 * static_cast<double>(m.utime - last_utime_));
+      const double moved = (world_T_camera.p - last_pose_->p).norm();
+      const double turned = Eigen::AngleAxisd(last_pose_->R.transpose() * world_T_camera.R).angle();
+      last_pose_ = world_T_camera, last_utime_ = m.utime;
+      if (moved > max_speed_ * dt + 0.01 || turned > max_turn_rate_ * dt + 0.01) {
+        map_.rebase(world_T_camera);
+        char why[200];
+        std::snprintf(why, sizeof why, " skipped: the camera pose jumped %.3f m and %.3f rad in %.3f s", moved, turned,
+                      dt);
+        out.problem = at + why + "; map unchanged";
+        return out;
+      }
+    } else {
+      last_pose_ = world_T_camera, last_utime_ = m.utime;
+    }
+    const mc::DepthMultipliers* mult = nullptr;
+    if (!multipliers_.empty()) {
+      if (multipliers_.width() == cam.width && multipliers_.height() == cam.height) {
+        mult = &multipliers_;
+      } else if (!told_multipliers_) {
+        told_multipliers_ = true;
+        out.problem = "depth multipliers are for " + std::to_string(multipliers_.width()) + "x" +
+                      std::to_string(multipliers_.height()) + ", the images are " + std::to_string(cam.width) + "x" +
+                      std::to_string(cam.height) + ": not undistorted";
+      }
+    }
     try {
       segmenter_.segment(cam, depth_.data(), m.depth_unit, world_T_camera.R.transpose() * mc::Vec3::UnitZ(), mult,
                          surfaces_);
@@ -118,6 +149,12 @@ class Mapper {
   void insert_obstacles(const Job& job, const mc::Pose& world_T_camera, Output& out) {
     // The self filter: the robot's links at the state nearest the image.
     robot_.clear();
+    if (!job.state && !told_no_state_) {
+      told_no_state_ = true;
+      out.problem =
+          "no EST_ROBOT_STATE near the images' time (or no ROBOT_MODEL): the robot's own links are not "
+          "filtered out of OBSTACLE_MAP";
+    }
     if (job.model && job.state) {
       try {
         if (const std::string err = mc::convert::check_joints(*job.model, *job.state); !err.empty())
@@ -155,6 +192,10 @@ class Mapper {
   std::vector<int32_t> labels_;
   mc::MapUpdate last_update_;
   int64_t frames_ = 0;
+  std::optional<mc::Pose> last_pose_;
+  int64_t last_utime_ = 0;
+  bool told_multipliers_ = false, told_no_state_ = false;
+  double max_speed_, max_turn_rate_;  // [m/s], [rad/s] of the camera; faster is a jump
 };
 
 // The worker thread and its two hand-overs.
@@ -281,7 +322,8 @@ int main(int argc, char** argv) {
         }
         Mapper mapper(seg, map, grid, c.get<bool>("obstacles.enabled"),
                       static_cast<int>(c.get<int64_t>("obstacles.every")),
-                      static_cast<int>(c.get<int64_t>("obstacles.publish_every")), std::move(multipliers));
+                      static_cast<int>(c.get<int64_t>("obstacles.publish_every")), std::move(multipliers),
+                      c.get<double>("max_camera_speed"), c.get<double>("max_camera_turn_rate"));
         Worker worker(mapper, queue == "all", static_cast<size_t>(c.get<int64_t>("max_queue")));
 
         std::shared_ptr<const mc::Model> model;

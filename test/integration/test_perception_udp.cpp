@@ -249,8 +249,28 @@ TEST(PerceptionUdp, ThirtyHertzOfDepthNoneLostTreadsMappedBadImagesRefusedReplay
   bad.data.assign(static_cast<size_t>(good.width) * good.height, 0);  // half the pixels' bytes
   bad.size = static_cast<int32_t>(bad.data.size());
   const size_t maps = client.map_raw.size();
-  client.lcm.publish(mc::channels::CAMERA_DEPTH, &bad);
-  EXPECT_TRUE(client.wait([&] { return Client::said(client.mapper_status, "bytes of pixels"); }, 5.0));
+  int bad_images = 0;
+  auto refused = [&](const mc::depth_image_t& m, const std::string& reason) {
+    client.lcm.publish(mc::channels::CAMERA_DEPTH, &m);
+    ++bad_images;
+    EXPECT_TRUE(client.wait([&] { return Client::said(client.mapper_status, reason); }, 5.0)) << reason;
+  };
+  refused(bad, "307200 bytes of pixels for 640x480 (expected 614400)");
+  mc::depth_image_t dark = good;  // nothing in range
+  dark.encoding = mc::depth_image_t::ENCODING_RAW_U16;
+  dark.data.assign(static_cast<size_t>(good.width) * good.height * 2, 0);
+  dark.size = static_cast<int32_t>(dark.data.size());
+  refused(dark, "has no returns");
+  mc::depth_image_t nan = good;
+  nan.fx = std::nan("");
+  refused(nan, "rejected a message on CAMERA_DEPTH");
+  mc::depth_image_t jumped = good;
+  jumped.utime += 33333;
+  jumped.camera_pose.position[0] += 2.0;
+  refused(jumped, "the camera pose jumped 2.000 m");
+  EXPECT_EQ(client.map_raw.size(), maps) << "no map from a refused image";
+  // The next image jumps back (skipped as well, the reference taken anew); then maps again.
+  client.step(34);
   client.step(34);
   EXPECT_TRUE(client.wait([&] { return client.map_raw.size() > maps; }, 5.0)) << "the mapper stopped";
   const std::vector<uint8_t> live_map = client.map_raw.back();
@@ -260,7 +280,8 @@ TEST(PerceptionUdp, ThirtyHertzOfDepthNoneLostTreadsMappedBadImagesRefusedReplay
   odd.joint_name[0] = "tail_wag";
   client.lcm.publish(mc::channels::EST_ROBOT_STATE, &odd);
   EXPECT_TRUE(client.wait([&] { return Client::said(client.camera_status, "unknown joint name 'tail_wag'"); }, 5.0));
-  const size_t good_images = client.depth_raw.size() - 1;  // camera_sim's, not our bad one
+  // camera_sim's images, not our bad ones, less the one after the jump (it jumps back: skipped)
+  const size_t good_images = client.depth_raw.size() - bad_images - 1;
   logger.stop();
   mapper.stop();
   camera.stop();

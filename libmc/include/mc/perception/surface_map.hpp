@@ -61,6 +61,9 @@ class SurfaceMap {
   // Adds a frame: `surfaces` in the camera's optical frame, `world_T_camera` the frame's pose.
   MapUpdate update(const std::vector<Surface>& surfaces, const Pose& world_T_camera, int64_t utime);
   void clear();
+  // The camera pose source jumped (relocalised): the motion of the next frames is taken from
+  // `world_T_camera` on, the map's estimate of the camera stays.
+  void rebase(const Pose& world_T_camera) { last_world_T_camera_ = world_T_camera; }
 
   bool empty() const { return surfaces_.empty() && !initialised_; }
   // The map in the world frame (the first frame's pose defines it).
