@@ -39,6 +39,9 @@ start bullet_sim "$BUILD/sim/bullet_sim/bullet_sim" "$tmp/bullet_sim.yaml"
 start contact_planner "$BUILD/services/contact_planner/contact_planner" "$ROOT/config/services/contact_planner.yaml"
 start whole_body_ctrl "$BUILD/services/whole_body_ctrl/whole_body_ctrl" "$ROOT/config/services/whole_body_ctrl.yaml"
 start channel_monitor "$BUILD/services/channel_monitor/channel_monitor" "$ROOT/config/services/channel_monitor.yaml"
+start camera_sim "$BUILD/sim/camera_sim/camera_sim" "$ROOT/config/services/camera_sim.yaml"
+sed "s|^multipliers:.*|multipliers: ''|" "$ROOT/config/services/surface_mapper.yaml" >"$tmp/surface_mapper.yaml"
+start surface_mapper "$BUILD/services/surface_mapper/surface_mapper" "$tmp/surface_mapper.yaml"
 
 heartbeats() { LCM_DEFAULT_URL=$url "$BUILD/services/tools/mc_tool" status --timeout "${1:-2.5}" 2>/dev/null || true; }
 for i in $(seq 1 20); do

@@ -1,6 +1,6 @@
 # surface_mapper: Sec. II on the head camera's depth images.
-multipliers: ''           # CLAMS multipliers, relative to this file ('' = none); `scripts/mc calibrate`
-                          # writes ../robots/toro/depth_multipliers.txt
+multipliers: ../robots/toro/depth_multipliers.txt  # CLAMS multipliers, relative to this file ('' =
+                          # none); `scripts/mc calibrate` makes them (`scripts/mc up` does when missing)
 queue: latest             # latest: drop frames while busy (live); all: every frame in order (replay)
 max_queue: 64
 max_state_age: 0.05       # [s] self filter: the robot's state within this of the image

@@ -64,7 +64,8 @@ struct Job {
 struct Output {
   std::optional<mc::surface_map_t> surfaces;
   std::optional<mc::obstacle_map_t> obstacles;
-  std::string problem;  // reported on MC_STATUS
+  std::string problem;  // reported on MC_STATUS (degraded)
+  std::string event;    // announced on MC_STATUS (ok)
 };
 
 class Mapper {
@@ -97,6 +98,12 @@ class Mapper {
       return out;
     }
     const mc::Pose world_T_camera = mc::convert::to_pose(m.camera_pose);
+    if (last_pose_ && m.utime < last_utime_) {  // a new run (a reset) or a replay from its start
+      map_.clear();
+      grid_.clear();
+      last_pose_.reset();
+      out.event = at + ": the images' time went back, a new run: the map starts again";
+    }
     // A pose that jumps between two frames is not the camera moving: skip the frame, and take
     // the new pose as the reference of the motion from here (the alignment corrects the rest).
     if (last_pose_) {
@@ -315,7 +322,11 @@ int main(int argc, char** argv) {
         mc::DepthMultipliers multipliers;
         if (!c.get<std::string>("multipliers").empty()) {
           const std::string path = c.path("multipliers");
-          multipliers = mc::DepthMultipliers::load(path);  // a missing or broken file stops us, naming it
+          try {
+            multipliers = mc::DepthMultipliers::load(path);
+          } catch (const std::exception& e) {  // a missing or broken file stops us, naming it
+            throw std::runtime_error(std::string(e.what()) + " (scripts/mc calibrate makes the multipliers)");
+          }
           svc.log().info("depth multipliers from " + path);
         } else {
           svc.log().warn("no depth multipliers: depth is not undistorted (scripts/mc calibrate makes them)");
@@ -360,6 +371,7 @@ int main(int argc, char** argv) {
             });
         svc.every(0.002, [&] {
           for (Output& o : worker.take()) {
+            if (!o.event.empty()) svc.set_state(Service::State::kOk, o.event);
             if (!o.problem.empty()) svc.report(o.problem);
             if (o.surfaces) svc.publish(mc::channels::SURFACE_MAP, *o.surfaces);
             if (o.obstacles) svc.publish(mc::channels::OBSTACLE_MAP, *o.obstacles);
