@@ -59,9 +59,10 @@ int flood_fill_labels(const OrganizedCloud& cloud, const NormalImage& normals, c
     }
   }
 
-  // The fill, span by span: a seed from the open list grows into the longest run of linked,
-  // unlabelled pixels of its row; every pixel of the run puts its linked, unlabelled neighbours
-  // above and below on the open list. The components are exactly those of Alg. 1's adjacency.
+  // The fill, span by span (a scanline fill): a seed from the open list grows into the longest
+  // run of linked, unlabelled pixels of its row; of the pixels above and below the run that are
+  // linked to it, each horizontally linked segment puts one seed on the open list. The
+  // components are exactly those of Alg. 1's adjacency (the region-angle test aside).
   counts.assign(1, 0);
   mean_normals.assign(1, Vec3::Zero());
   thread_local std::vector<int32_t> open;  // the open list
@@ -73,37 +74,47 @@ int flood_fill_labels(const OrganizedCloud& cloud, const NormalImage& normals, c
   for (size_t seed = 0; seed < n; ++seed) {
     if (!valid[seed] || lab[seed] != 0) continue;
     const int32_t label = ++next;
-    double sx = nx[seed], sy = ny[seed], sz = nz[seed];
+    double sx = 0, sy = 0, sz = 0;
+    float mx = nx[seed], my = ny[seed], mz = nz[seed];  // the region's mean normal so far
     int count = 0;
-    lab[seed] = label;
     open.push_back(static_cast<int32_t>(seed));
+    // The modification of Alg. 1: a pixel also stays within flood_region_angle of the region's
+    // mean normal so far, so that a smooth crease (a ramp meeting the floor) stops the fill
+    // although neighbouring normals differ little.
+    auto fits = [&](int32_t i) { return nx[i] * mx + ny[i] * my + nz[i] * mz >= cos_region; };
+    // Seeds in the row of `first`..`last` + `dir` W: one per segment of pixels linked to the run
+    // vertically (bit 1 of the upper pixel), unlabelled, fitting, and linked to each other.
+    auto seed_row = [&](int32_t first, int32_t last, int32_t dir) {
+      bool in_segment = false;
+      for (int32_t i = first; i <= last; ++i) {
+        const int32_t q = i + dir;
+        const uint8_t vertical = dir > 0 ? link[i] & 2 : link[q] & 2;
+        const bool candidate = vertical && lab[q] == 0 && fits(q);
+        if (candidate && !(in_segment && (link[q - 1] & 1))) open.push_back(q);
+        in_segment = candidate;
+      }
+    };
     while (!open.empty()) {
       const int32_t s = open.back();
       open.pop_back();
-      // The modification of Alg. 1: a pixel also stays within flood_region_angle of the region's
-      // mean normal so far, so that a smooth crease (a ramp meeting the floor) stops the fill
-      // although neighbouring normals differ little.
-      const double len = std::sqrt(sx * sx + sy * sy + sz * sz);
-      const float mx = static_cast<float>(sx / len), my = static_cast<float>(sy / len),
-                  mz = static_cast<float>(sz / len);
-      auto fits = [&](int32_t i) { return nx[i] * mx + ny[i] * my + nz[i] * mz >= cos_region; };
+      if (lab[s] != 0) continue;  // a run from another seed took it
       const int32_t row = s / W * W;
       int32_t a = s, b = s;  // the run [a, b]
+      lab[s] = label;
       while (a > row && (link[a - 1] & 1) && lab[a - 1] == 0 && fits(a - 1)) lab[--a] = label;
       while (b + 1 < row + W && (link[b] & 1) && lab[b + 1] == 0 && fits(b + 1)) lab[++b] = label;
       float rx = 0, ry = 0, rz = 0;
-      for (int32_t i = a; i <= b; ++i) {
-        rx += nx[i];
-        ry += ny[i];
-        rz += nz[i];
-        if ((link[i] & 2) && lab[i + W] == 0 && fits(i + W)) lab[i + W] = label, open.push_back(i + W);
-        if (i >= W && (link[i - W] & 2) && lab[i - W] == 0 && fits(i - W)) lab[i - W] = label, open.push_back(i - W);
-      }
+      for (int32_t i = a; i <= b; ++i) rx += nx[i], ry += ny[i], rz += nz[i];
       sx += rx, sy += ry, sz += rz;
       count += b - a + 1;
+      const double len = std::sqrt(sx * sx + sy * sy + sz * sz);
+      if (len > 0)
+        mx = static_cast<float>(sx / len), my = static_cast<float>(sy / len), mz = static_cast<float>(sz / len);
+      if (row + W < static_cast<int32_t>(n)) seed_row(a, b, W);
+      if (row >= W) seed_row(a, b, -W);
     }
     counts.push_back(count);
-    const Vec3 sum(sx - nx[seed], sy - ny[seed], sz - nz[seed]);
+    const Vec3 sum(sx, sy, sz);
     mean_normals.push_back(sum.norm() > 0 ? Vec3(sum.normalized()) : Vec3::Zero());
   }
   return next;
