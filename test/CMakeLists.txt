@@ -210,7 +210,7 @@ add_executable(test_convert_perception convert/test_perception_messages.cpp)
 target_link_libraries(test_convert_perception PRIVATE mc_convert GTest::gtest_main)
 gtest_discover_tests(test_convert_perception DISCOVERY_MODE PRE_TEST)
 add_executable(test_perception_udp integration/test_perception_udp.cpp)
-target_link_libraries(test_perception_udp PRIVATE mc_lcmtypes GTest::gtest_main)
+target_link_libraries(test_perception_udp PRIVATE mc_convert GTest::gtest_main)
 target_include_directories(test_perception_udp PRIVATE support)
 target_compile_definitions(test_perception_udp PRIVATE MC_CONFIG_DIR="${MC_CONFIG_DIR}"
   MC_BULLET_SIM="$<TARGET_FILE:bullet_sim>" MC_CAMERA_SIM="$<TARGET_FILE:camera_sim>"

@@ -128,19 +128,12 @@ int sweep(const std::string& url, int frames) {
   auto step = [&](int ticks, double pitch, double yaw) {
     if (st.have) {
       if (hold.empty()) hold = st.last.joint_position;
-      mc::joint_command_t c{};
-      c.utime = st.last.utime;
-      c.robot_name = st.last.robot_name;
-      c.num_joints = st.last.num_joints;
-      c.joint_name = st.last.joint_name;
-      c.position = hold;
-      for (size_t j = 0; j < hold.size(); ++j) {
-        if (c.joint_name[j] == "neck_pitch") c.position[j] = pitch;
-        if (c.joint_name[j] == "neck_yaw") c.position[j] = yaw;
+      std::vector<double> q = hold;
+      for (size_t j = 0; j < q.size(); ++j) {
+        if (st.last.joint_name[j] == "neck_pitch") q[j] = pitch;
+        if (st.last.joint_name[j] == "neck_yaw") q[j] = yaw;
       }
-      c.velocity = c.torque = std::vector<double>(hold.size(), 0.0);
-      c.kp = std::vector<double>(hold.size(), 400.0);
-      c.kd = std::vector<double>(hold.size(), 20.0);
+      const mc::joint_command_t c = mc::convert::pd_hold_command(st.last, q, 400.0, 20.0);
       lcm.publish(mc::channels::ROBOT_COMMAND, &c);
     }
     mc::sim_command_t s{};

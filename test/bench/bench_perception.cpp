@@ -17,6 +17,7 @@
 
 #include <opencv2/core/utility.hpp>
 
+#include "map_fixtures.hpp"
 #include "mc/perception/depth_renderer.hpp"
 #include "mc/perception/depth_sensor_model.hpp"
 #include "mc/perception/surface_map.hpp"
@@ -88,33 +89,9 @@ std::vector<Frame> render_frames(const std::string& cfg, const mc::PinholeCamera
   return frames;
 }
 
-// A horizontal rectangle [x0, x1] x [y0, y1] at height z seen whole from `world_T_camera`.
-mc::Surface rectangle(double x0, double x1, double y0, double y1, double z, const Pose& world_T_camera) {
-  mc::Surface s;
-  const Pose c_T_w = world_T_camera.inverse();
-  s.normal = c_T_w.R * Vec3::UnitZ();
-  s.centroid = c_T_w * Vec3(0.5 * (x0 + x1), 0.5 * (y0 + y1), z);
-  const int n = 40;
-  for (int k = 0; k < n; ++k) {
-    const double t = static_cast<double>(k) / n;
-    s.boundary_points.push_back(c_T_w * Vec3(x0 + t * (x1 - x0), y0, z));
-    s.boundary_points.push_back(c_T_w * Vec3(x1, y0 + t * (y1 - y0), z));
-    s.boundary_points.push_back(c_T_w * Vec3(x1 - t * (x1 - x0), y1, z));
-    s.boundary_points.push_back(c_T_w * Vec3(x0, y1 - t * (y1 - y0), z));
-  }
-  s.polygon = {c_T_w * Vec3(x0, y0, z), c_T_w * Vec3(x1, y0, z), c_T_w * Vec3(x1, y1, z), c_T_w * Vec3(x0, y1, z)};
-  s.area = (x1 - x0) * (y1 - y0);
-  return s;
-}
-
-// A head camera at (x, y, 1.6 m) looking 1 rad below the horizon along +x turned by `yaw`.
+using mc::test::horizontal_rectangle;
 Pose camera_at(double x, double y, double yaw) {
-  Pose p;
-  p.R = Eigen::AngleAxisd(yaw, Vec3::UnitZ()).toRotationMatrix() *
-        (Eigen::AngleAxisd(-M_PI / 2, Vec3::UnitZ()) * Eigen::AngleAxisd(-M_PI / 2 - 1.0, Vec3::UnitX()))
-            .toRotationMatrix();
-  p.p = Vec3(x, y, 1.6);
-  return p;
+  return mc::test::head_camera_at(x, y, yaw);
 }
 
 // Tiles of 0.3 m on a 0.5 m grid, 10 along x by 6 along y, heights 0-0.25 m.
@@ -123,7 +100,7 @@ std::vector<mc::Surface> tiles(const Pose& world_T_camera, int i0, int i1, int j
   for (int i = i0; i < i1; ++i)
     for (int j = j0; j < j1; ++j) {
       const double x = 0.5 + 0.5 * i, y = -1.25 + 0.5 * j, z = 0.05 * ((i + 2 * j) % 6);
-      out.push_back(rectangle(x - 0.15, x + 0.15, y - 0.15, y + 0.15, z, world_T_camera));
+      out.push_back(horizontal_rectangle(x - 0.15, x + 0.15, y - 0.15, y + 0.15, z, world_T_camera));
     }
   return out;
 }

@@ -15,6 +15,7 @@
 
 #include "child_process.hpp"
 #include "mc/channels.hpp"
+#include "mc/convert/robot_state.hpp"
 #include "mc/depth_image_t.hpp"
 #include "mc/joint_command_t.hpp"
 #include "mc/obstacle_map_t.hpp"
@@ -106,15 +107,7 @@ struct Client {
   // Holds the first posture by the simulator's joint PD (the base is fixed), then steps.
   void step(int n) {
     if (!hold.empty()) {
-      mc::joint_command_t j{};
-      j.utime = last_state_utime;
-      j.robot_name = state.robot_name;
-      j.num_joints = state.num_joints;
-      j.joint_name = state.joint_name;
-      j.position = hold;
-      j.velocity = j.torque = std::vector<double>(hold.size(), 0.0);
-      j.kp = std::vector<double>(hold.size(), 400.0);
-      j.kd = std::vector<double>(hold.size(), 20.0);
+      const mc::joint_command_t j = mc::convert::pd_hold_command(state, hold, 400.0, 20.0);
       lcm.publish(mc::channels::ROBOT_COMMAND, &j);
     }
     mc::sim_command_t c{};

@@ -11,10 +11,12 @@
 #include <ompl/geometric/SimpleSetup.h>
 #include <ompl/geometric/planners/rrt/RRTConnect.h>
 #include <ompl/util/Console.h>
+#include <ompl/util/RandomNumbers.h>
 
 #include <algorithm>
 #include <chrono>
 #include <cmath>
+#include <mutex>
 #include <random>
 
 namespace mc {
@@ -370,6 +372,10 @@ CbirrtResult plan_ompl_projected(const Model& model, const std::vector<Contact>&
                                  const Eigen::VectorXd& q_start, const Eigen::VectorXd& q_goal,
                                  const CbirrtOptions& options) {
   ompl::msg::setLogLevel(ompl::msg::LOG_ERROR);
+  // OMPL's samplers draw their seeds from one process-wide generator: seeded by the first call
+  // (before OMPL made any generator, as in a test process), the baseline's runs are reproducible.
+  static std::once_flag seeded;
+  std::call_once(seeded, [&] { ompl::RNG::setSeed(static_cast<std::uint_fast32_t>(options.seed)); });
   CbirrtResult result;
   ChainProblem setup(model, contacts, checker, q_start, q_goal, options);
   ClosedChain& chain = setup.chain;
@@ -409,8 +415,11 @@ CbirrtResult plan_ompl_projected(const Model& model, const std::vector<Contact>&
     result.message = "no path within " + std::to_string(options.time_limit) + " s";
     return result;
   }
-  og::PathGeometric& path = ss.getSolutionPath();
-  path.interpolate();  // along its geodesics
+  // The planner's own states, each validated by the checker (OMPL checks the motions between
+  // them at delta). Not path.interpolate(): ProjectedStateSpace re-projects along the geodesic
+  // at the new fractions, and the states it makes are not validated (some leave the stability
+  // region or touch the steps).
+  const og::PathGeometric& path = ss.getSolutionPath();
   for (size_t i = 0; i < path.getStateCount(); ++i)
     result.path.push_back(*path.getState(i)->as<ob::ConstrainedStateSpace::StateType>());
   return result;

@@ -43,4 +43,18 @@ RobotState to_state(const Model& model, const robot_state_t& m) {
   return s;
 }
 
+joint_command_t pd_hold_command(const robot_state_t& state, const std::vector<double>& positions, double kp,
+                                double kd) {
+  joint_command_t c{};
+  c.utime = state.utime;
+  c.robot_name = state.robot_name;
+  c.num_joints = state.num_joints;
+  c.joint_name = state.joint_name;
+  c.position = positions;
+  c.velocity = c.torque = std::vector<double>(positions.size(), 0.0);
+  c.kp = std::vector<double>(positions.size(), kp);
+  c.kd = std::vector<double>(positions.size(), kd);
+  return c;
+}
+
 }  // namespace mc::convert

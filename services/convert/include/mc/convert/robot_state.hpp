@@ -3,6 +3,7 @@
 
 #include <string>
 
+#include "mc/joint_command_t.hpp"
 #include "mc/model/data.hpp"
 #include "mc/robot_state_t.hpp"
 
@@ -22,5 +23,9 @@ struct RobotState {
 std::string check_joints(const Model& model, const robot_state_t& m);
 // Converts after check_joints() passed (throws std::invalid_argument otherwise).
 RobotState to_state(const Model& model, const robot_state_t& m);
+
+// A command that holds the joints of `state` at `positions` (in its joint order) by the
+// simulator's joint PD, no feed-forward torque: for tools and tests that pose the robot.
+joint_command_t pd_hold_command(const robot_state_t& state, const std::vector<double>& positions, double kp, double kd);
 
 }  // namespace mc::convert
