@@ -222,3 +222,8 @@ add_executable(test_pcl_baseline perception/test_pcl_baseline.cpp)
 target_link_libraries(test_pcl_baseline PRIVATE mc_perception_scene mc_pcl_plane_baseline GTest::gtest_main)
 target_compile_definitions(test_pcl_baseline PRIVATE MC_CONFIG_DIR="${MC_CONFIG_DIR}")
 gtest_discover_tests(test_pcl_baseline DISCOVERY_MODE PRE_TEST)
+
+# Footstep planning (Sec. III)
+add_executable(test_steps steps/test_footstep_search.cpp)
+target_link_libraries(test_steps PRIVATE mc_steps GTest::gtest_main)
+gtest_discover_tests(test_steps DISCOVERY_MODE PRE_TEST)

@@ -1,0 +1,191 @@
+#include "mc/steps/footstep_search.hpp"
+
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+#include <queue>
+#include <sstream>
+#include <unordered_set>
+
+namespace mc {
+
+namespace {
+
+constexpr double kPi = 3.14159265358979323846;
+
+double wrap(double a) {
+  return std::remainder(a, 2 * kPi);
+}
+
+struct Node {
+  FootPlacement foot;  // the foot that stepped last (the stance foot of the next step)
+  int parent = -1;
+  int64_t other = -1;  // index of the node of the other foot (the parent), -1 for the start
+  double path = 0;     // f_path, eq. (3)
+  double cost = 0;     // Gamma, eq. (1)
+};
+
+struct Open {
+  double cost;
+  int node;
+  bool operator<(const Open& o) const { return cost > o.cost || (cost == o.cost && node > o.node); }  // min-heap
+};
+
+}  // namespace
+
+const char* to_string(FootstepStatus s) {
+  switch (s) {
+    case FootstepStatus::kOk: return "OK";
+    case FootstepStatus::kNoPath: return "NO_PATH";
+    case FootstepStatus::kTimeout: return "TIMEOUT";
+    case FootstepStatus::kInvalidRequest: return "INVALID_REQUEST";
+    case FootstepStatus::kNoMap: return "NO_MAP";
+  }
+  return "?";
+}
+
+double yaw_of(const Pose& sole) {
+  return std::atan2(sole.R(1, 0), sole.R(0, 0));
+}
+
+std::string FootstepSearchParams::check() const {
+  std::ostringstream e;
+  if (!(w0 >= 0 && w1 >= 0 && w2 >= 0))
+    e << "weights w0, w1, w2 must be >= 0";
+  else if (const std::string f = foot.check(); !f.empty())
+    e << f;
+  else if (!(max_tilt >= 0 && max_tilt < 1.5))
+    e << "max_tilt must be in [0, 1.5) rad";
+  else if (!(prune_position > 0 && prune_yaw > 0))
+    e << "prune_position and prune_yaw must be > 0";
+  else if (max_expansions < 1 || !(time_limit > 0))
+    e << "max_expansions and time_limit must be > 0";
+  return e.str();
+}
+
+FootstepSearch::FootstepSearch(StepSet steps, FootstepSearchParams params) : steps_(std::move(steps)), params_(params) {
+  if (std::string err = params_.check(); !err.empty()) throw std::invalid_argument("footstep search: " + err);
+  if (std::string err = steps_.check(); !err.empty()) throw std::invalid_argument("footstep search: " + err);
+}
+
+FootstepPlan FootstepSearch::plan(const SupportIndex& map, const Pose& start_left, const Pose& start_right,
+                                  const FootstepGoal& goal) const {
+  using Clock = std::chrono::steady_clock;
+  const auto t0 = Clock::now();
+  FootstepPlan out;
+  auto finish = [&](FootstepStatus s, const std::string& why) {
+    out.status = s;
+    out.message = why;
+    out.planning_time = std::chrono::duration<double>(Clock::now() - t0).count();
+    return out;
+  };
+  auto finite = [](const Pose& p) { return p.p.allFinite() && p.R.allFinite(); };
+  if (!finite(start_left) || !finite(start_right) || !finite(goal.stance))
+    return finish(FootstepStatus::kInvalidRequest, "a start sole or the goal pose is not finite");
+  if (!(goal.position_tolerance > 0) || !(goal.yaw_tolerance > 0))
+    return finish(FootstepStatus::kInvalidRequest, "the goal tolerances must be > 0");
+  if ((start_left.p - start_right.p).head<2>().norm() > 2 * steps_.reach() + 0.5)
+    return finish(FootstepStatus::kInvalidRequest, "the start soles are farther apart than any stance");
+  if (map.empty()) return finish(FootstepStatus::kNoMap, "no support surfaces");
+  const int budget = goal.max_expansions > 0 ? goal.max_expansions : params_.max_expansions;
+  const double time_limit = goal.time_limit > 0 ? goal.time_limit : params_.time_limit;
+  const Vec3 goal_xy(goal.stance.p.x(), goal.stance.p.y(), 0);
+  const double goal_yaw = yaw_of(goal.stance);
+
+  std::vector<Node> nodes;
+  std::priority_queue<Open> open;
+  std::unordered_set<uint64_t> seen;
+  auto state_cost = [&](const Pose& a, const Pose& b) {  // eq. (2) at the stance's midpoint and mean heading
+    const Vec3 mid = 0.5 * (a.p + b.p);
+    const double yaw = yaw_of(b) + 0.5 * wrap(yaw_of(a) - yaw_of(b));
+    return params_.w0 * (goal_xy - Vec3(mid.x(), mid.y(), 0)).norm() + params_.w1 * std::fabs(wrap(goal_yaw - yaw));
+  };
+  auto at_goal = [&](const Pose& a, const Pose& b) {
+    const Vec3 mid = 0.5 * (a.p + b.p);
+    const double yaw = yaw_of(b) + 0.5 * wrap(yaw_of(a) - yaw_of(b));
+    return (goal_xy - Vec3(mid.x(), mid.y(), 0)).norm() <= goal.position_tolerance &&
+           std::fabs(wrap(goal_yaw - yaw)) <= goal.yaw_tolerance;
+  };
+  // Duplicate stances: a node is its stance foot's frame (Sec. III-B), on the pruning grid.
+  auto key = [&](const FootPlacement& f) {
+    auto cell = [](double v, double r) { return static_cast<uint64_t>(std::llround(v / r)) & 0xfffff; };
+    uint64_t k = static_cast<uint64_t>(f.foot);
+    k = (k << 20) | cell(f.sole.p.x(), params_.prune_position);
+    k = (k << 20) | cell(f.sole.p.y(), params_.prune_position);
+    k = (k << 10) | (cell(wrap(yaw_of(f.sole)) + kPi, params_.prune_yaw) & 0x3ff);
+    return k ^ (static_cast<uint64_t>(f.surface_id) * 0x9E3779B97F4A7C15ull);
+  };
+  if (const std::string why =
+          map.unreachable(start_left.p, start_right.p, goal.stance.p, steps_.reach(),
+                          steps_.min_dz() - steps_.z_resolution(), steps_.max_dz() + steps_.z_resolution());
+      !why.empty())
+    return finish(FootstepStatus::kNoPath, why);
+  // Two starts: the right foot stands and the left steps first, or the other way.
+  const FootPlacement left{Foot::kLeft, start_left, -1}, right{Foot::kRight, start_right, -1};
+  for (const FootPlacement& stance : {right, left}) {
+    Node n;
+    n.foot = stance;
+    n.other = -1;
+    n.cost = state_cost(start_left, start_right);
+    nodes.push_back(n);
+  }
+  nodes[0].other = 1, nodes[1].other = 0;  // each start's other foot is the other start
+  open.push({nodes[0].cost, 0});
+  open.push({nodes[1].cost, 1});
+  if (at_goal(start_left, start_right)) return finish(FootstepStatus::kOk, "");
+
+  auto distance = [&](const Pose& a, const Pose& b) {
+    const Vec3 mid = 0.5 * (a.p + b.p);
+    return (goal_xy - Vec3(mid.x(), mid.y(), 0)).norm();
+  };
+  double closest = distance(start_left, start_right);
+  while (!open.empty()) {
+    if (out.expansions >= budget)
+      return finish(FootstepStatus::kNoPath, "no path within " + std::to_string(budget) + " expansions");
+    if ((out.expansions & 63) == 0 && std::chrono::duration<double>(Clock::now() - t0).count() > time_limit)
+      return finish(FootstepStatus::kTimeout, "no path within " + std::to_string(time_limit) + " s (" +
+                                                  std::to_string(out.expansions) + " expansions)");
+    const int best = open.top().node;
+    open.pop();
+    ++out.expansions;
+    const Node cur = nodes[best];
+    const Pose& stance = cur.foot.sole;
+    const Foot swing = other(cur.foot.foot);
+    const double stance_yaw = yaw_of(stance), c = std::cos(stance_yaw), s = std::sin(stance_yaw);
+    for (const StepColumn& col : steps_.columns(swing)) {
+      const double x = stance.p.x() + c * col.dx - s * col.dy, y = stance.p.y() + s * col.dx + c * col.dy;
+      const double half = 0.5 * steps_.z_resolution();
+      Placement pl;
+      ++out.validations;
+      if (!map.has_support(x, y, stance_yaw + col.dyaw, stance.p.z() + col.dz_min - half,
+                           stance.p.z() + col.dz_max + half, params_.foot, pl))
+        continue;
+      Node n;
+      n.foot = {swing, pl.sole, pl.surface_id};
+      n.parent = best;
+      n.other = best;
+      if (!seen.insert(key(n.foot)).second) continue;
+      n.path = cur.path + params_.w2 * std::fabs(pl.sole.p.z() - stance.p.z());
+      const Pose& l = swing == Foot::kLeft ? pl.sole : stance;
+      const Pose& r = swing == Foot::kLeft ? stance : pl.sole;
+      n.cost = state_cost(l, r) + n.path;
+      nodes.push_back(n);
+      const int id = static_cast<int>(nodes.size()) - 1;
+      if (at_goal(l, r)) {
+        // Backward traversal of the graph.
+        for (int k = id; nodes[k].parent >= 0; k = nodes[k].parent) out.steps.push_back(nodes[k].foot);
+        std::reverse(out.steps.begin(), out.steps.end());
+        out.cost = n.cost;
+        return finish(FootstepStatus::kOk, "");
+      }
+      closest = std::min(closest, distance(l, r));
+      open.push({n.cost, id});
+    }
+  }
+  std::ostringstream why;
+  why << "no stance reaches the goal: all " << out.expansions << " reachable stances searched, the closest " << closest
+      << " m from it";
+  return finish(FootstepStatus::kNoPath, why.str());
+}
+
+}  // namespace mc

@@ -1,0 +1,243 @@
+// Alg. 2 over synthetic support maps: flat ground, stairs of 0.05-0.18 m rises, stepping stones,
+// a ramp, a gap too wide, a goal off the map, an empty map; every plan checked by an
+// independent validator (each step a candidate of the step set relative to the previous stance
+// foot, the enlarged footprint inside its surface, feet alternating, the goal met).
+#include <gtest/gtest.h>
+
+#include <cmath>
+
+#include "mc/steps/footstep_search.hpp"
+
+namespace mc {
+namespace {
+
+constexpr double kPi = 3.14159265358979323846;
+
+// The steps of a leg as a box: forward -0.1..0.35 m, sideways 0.15..0.35 m, up or down 0.2 m,
+// turning -0.3..0.3 rad, on the capability map's 0.025 m grid. It stands in for the capability
+// map (built by the stance IK) in the search's tests.
+StepSet box_steps() {
+  std::vector<StepCandidate> c;
+  for (double dx = -0.1; dx <= 0.35 + 1e-9; dx += 0.025)
+    for (double dy = 0.15; dy <= 0.35 + 1e-9; dy += 0.025)
+      for (double dz = -0.2; dz <= 0.2 + 1e-9; dz += 0.025)
+        for (double dyaw = -0.3; dyaw <= 0.3 + 1e-9; dyaw += 0.15) c.push_back({dx, dy, dz, dyaw});
+  return StepSet(c, 0.025);
+}
+
+StepSurface rect(int64_t id, double x0, double x1, double y0, double y1, double z, double pitch = 0) {
+  // Tilted by `pitch` about y through (x0, ., z): the far edge higher for pitch > 0.
+  StepSurface s;
+  s.id = id;
+  const Vec3 n(-std::sin(pitch), 0, std::cos(pitch));
+  auto at = [&](double x, double y) { return Vec3(x, y, z + (x - x0) * std::tan(pitch)); };
+  s.polygon = {at(x0, y0), at(x1, y0), at(x1, y1), at(x0, y1)};
+  s.centroid = at(0.5 * (x0 + x1), 0.5 * (y0 + y1));
+  s.normal = n;
+  return s;
+}
+
+Pose sole(double x, double y, double z = 0, double yaw = 0) {
+  Pose p;
+  p.R = Eigen::AngleAxisd(yaw, Vec3::UnitZ()).toRotationMatrix();
+  p.p = Vec3(x, y, z);
+  return p;
+}
+
+// Winding number of a horizontal point about a polygon (independent of the index's crossing test).
+bool inside_polygon(const std::vector<Vec3>& poly, double x, double y) {
+  double angle = 0;
+  for (size_t i = 0; i < poly.size(); ++i) {
+    const Vec3& a = poly[i];
+    const Vec3& b = poly[(i + 1) % poly.size()];
+    angle += std::atan2((a.x() - x) * (b.y() - y) - (a.y() - y) * (b.x() - x),
+                        (a.x() - x) * (b.x() - x) + (a.y() - y) * (b.y() - y));
+  }
+  return std::fabs(angle) > kPi;
+}
+
+void validate(const FootstepPlan& plan, const std::vector<StepSurface>& surfaces, const Pose& left, const Pose& right,
+              const FootstepGoal& goal, const FootstepSearchParams& p) {
+  ASSERT_EQ(plan.status, FootstepStatus::kOk) << plan.message;
+  ASSERT_FALSE(plan.steps.empty());
+  const std::vector<StepCandidate> box = [] {
+    std::vector<StepCandidate> c;
+    for (double dx = -0.1; dx <= 0.35 + 1e-9; dx += 0.025)
+      for (double dy = 0.15; dy <= 0.35 + 1e-9; dy += 0.025)
+        for (double dyaw = -0.3; dyaw <= 0.3 + 1e-9; dyaw += 0.15) c.push_back({dx, dy, 0, dyaw});
+    return c;
+  }();
+  Pose feet[2] = {left, right};
+  Foot last = other(plan.steps[0].foot);
+  for (size_t k = 0; k < plan.steps.size(); ++k) {
+    const FootPlacement& f = plan.steps[k];
+    const std::string where = "step " + std::to_string(k);
+    EXPECT_EQ(f.foot, other(last)) << where << ": feet alternate";
+    const Pose& stance = feet[static_cast<int>(other(f.foot))];
+    // Relative to the stance sole, in its heading frame; mirrored for the right foot.
+    const double yaw0 = yaw_of(stance), c = std::cos(yaw0), s = std::sin(yaw0);
+    const Vec3 d = f.sole.p - stance.p;
+    double dx = c * d.x() + s * d.y(), dy = -s * d.x() + c * d.y(),
+           dyaw = std::remainder(yaw_of(f.sole) - yaw0, 2 * kPi);
+    if (f.foot == Foot::kRight) dy = -dy, dyaw = -dyaw;
+    bool candidate = false;
+    for (const StepCandidate& b : box)
+      candidate |= std::fabs(b.dx - dx) < 1e-6 && std::fabs(b.dy - dy) < 1e-6 && std::fabs(b.dyaw - dyaw) < 1e-6;
+    EXPECT_TRUE(candidate) << where << ": (" << dx << ", " << dy << ", " << dyaw << ") is no step of the set";
+    EXPECT_LE(std::fabs(d.z()), 0.2 + 0.0125 + 1e-9) << where;
+    // The enlarged footprint on its surface, and the sole on the surface's plane, z = normal.
+    const StepSurface* on = nullptr;
+    for (const StepSurface& sf : surfaces)
+      if (sf.id == f.surface_id) on = &sf;
+    ASSERT_NE(on, nullptr) << where << ": surface " << f.surface_id;
+    EXPECT_NEAR(on->normal.dot(f.sole.p - on->centroid), 0, 1e-9) << where;
+    EXPECT_NEAR((f.sole.R.col(2) - on->normal).norm(), 0, 1e-9) << where;
+    const double a = 0.5 * p.foot.length + p.foot.margin, b = 0.5 * p.foot.width + p.foot.margin;
+    for (int q = 0; q < 4; ++q) {
+      const Vec3 corner = f.sole * Vec3((q & 1) ? a : -a, (q & 2) ? b : -b, 0);
+      EXPECT_TRUE(inside_polygon(on->polygon, corner.x(), corner.y())) << where << " corner " << q;
+    }
+    feet[static_cast<int>(f.foot)] = f.sole;
+    last = f.foot;
+  }
+  const Vec3 mid = 0.5 * (feet[0].p + feet[1].p);
+  EXPECT_LE((mid - goal.stance.p).head<2>().norm(), goal.position_tolerance);
+}
+
+// TORO's sole (config/robots/toro: the contact rectangle of 0.18 m x 0.09 m), 1 cm margin.
+FootstepSearchParams toro_params() {
+  FootstepSearchParams p;
+  p.foot.length = 0.18, p.foot.width = 0.09, p.foot.margin = 0.01;
+  return p;
+}
+
+struct Case {
+  std::vector<StepSurface> surfaces;
+  Pose left = sole(0, 0.1), right = sole(0, -0.1);
+  FootstepGoal goal;
+};
+
+FootstepPlan run(const Case& c, FootstepSearchParams p = toro_params()) {
+  const FootstepSearch search(box_steps(), p);
+  return search.plan(SupportIndex(c.surfaces, p.max_tilt), c.left, c.right, c.goal);
+}
+
+TEST(FootstepSearch, WalksAcrossFlatGround) {
+  Case c;
+  c.surfaces = {rect(1, -1, 4, -2, 2, 0)};
+  c.goal.stance = sole(3, 0.5, 0, 0.3);
+  const FootstepPlan plan = run(c);
+  validate(plan, c.surfaces, c.left, c.right, c.goal, toro_params());
+  EXPECT_LE(plan.steps.size(), 30u);
+  std::printf("flat 3 m: %zu steps, %d expansions, %lld validations, %.2f ms\n", plan.steps.size(), plan.expansions,
+              static_cast<long long>(plan.validations), plan.planning_time * 1e3);
+}
+
+class Stairs : public ::testing::TestWithParam<double> {};
+
+TEST_P(Stairs, ClimbsRisesUpToTheLegsReach) {
+  const double rise = GetParam();
+  Case c;
+  c.surfaces = {rect(1, -1, 0.25, -1, 1, 0)};
+  for (int k = 0; k < 5; ++k)
+    c.surfaces.push_back(rect(2 + k, 0.25 + 0.28 * k, 0.53 + 0.28 * k, -0.5, 0.5, rise * (k + 1)));
+  c.surfaces.push_back(rect(10, 1.65, 2.5, -1, 1, rise * 6));
+  c.goal.stance = sole(2.0, 0, rise * 6);
+  const FootstepPlan plan = run(c);
+  validate(plan, c.surfaces, c.left, c.right, c.goal, toro_params());
+  std::printf("stairs %.2f m: %zu steps, %d expansions, %.2f ms\n", rise, plan.steps.size(), plan.expansions,
+              plan.planning_time * 1e3);
+}
+INSTANTIATE_TEST_SUITE_P(Rises, Stairs, ::testing::Values(0.05, 0.10, 0.15, 0.18));
+
+TEST(FootstepSearch, StepsFromStoneToStone) {
+  Case c;
+  c.surfaces = {rect(1, -1, 0.2, -1, 1, 0), rect(20, 2.4, 3.5, -1, 1, 0)};
+  // Two rows of 0.3 m stones, 0.1 m gaps, heights varying by a few centimetres.
+  for (int k = 0; k < 6; ++k)
+    for (int side = 0; side < 2; ++side)
+      c.surfaces.push_back(rect(2 + 2 * k + side, 0.3 + 0.37 * k, 0.6 + 0.37 * k, side ? -0.35 : 0.05,
+                                side ? -0.05 : 0.35, 0.03 * ((k + side) % 3)));
+  c.goal.stance = sole(3.0, 0, 0);
+  const FootstepPlan plan = run(c);
+  validate(plan, c.surfaces, c.left, c.right, c.goal, toro_params());
+}
+
+TEST(FootstepSearch, SolesFollowARamp) {
+  Case c;
+  const double pitch = 0.15;
+  c.surfaces = {rect(1, -1, 0.3, -1, 1, 0), rect(2, 0.3, 1.8, -0.6, 0.6, 0, pitch),
+                rect(3, 1.8, 3, -1, 1, 1.5 * std::tan(pitch))};
+  c.goal.stance = sole(2.4, 0, 1.5 * std::tan(pitch));
+  const FootstepPlan plan = run(c);
+  validate(plan, c.surfaces, c.left, c.right, c.goal, toro_params());
+  int on_ramp = 0;
+  for (const FootPlacement& f : plan.steps) on_ramp += f.surface_id == 2;
+  EXPECT_GE(on_ramp, 2) << "the ramp is 1.5 m long";
+  // Too steep for max_tilt: NO_PATH, and the index says why it left the ramp out.
+  FootstepSearchParams steep = toro_params();
+  steep.max_tilt = 0.1;
+  EXPECT_EQ(run(c, steep).status, FootstepStatus::kNoPath);
+  EXPECT_NE(SupportIndex(c.surfaces, 0.1).ignored().at(0).find("surface 2: tilted 0.15"), std::string::npos);
+}
+
+TEST(FootstepSearch, AGapTooWideIsNoPathQuickly) {
+  Case c;
+  c.surfaces = {rect(1, -1, 0.5, -1, 1, 0), rect(2, 1.5, 3, -1, 1, 0)};  // a 1 m gap, the legs reach 0.35 m
+  c.goal.stance = sole(2.5, 0, 0);
+  const FootstepPlan plan = run(c);
+  EXPECT_EQ(plan.status, FootstepStatus::kNoPath) << plan.message;
+  EXPECT_NE(plan.message.find("no chain of support surfaces within a step"), std::string::npos) << plan.message;
+  EXPECT_LT(plan.planning_time, 0.01) << "known before searching";
+}
+
+TEST(FootstepSearch, RefusesBadRequestsAndReportsNoMap) {
+  Case c;
+  c.surfaces = {rect(1, -1, 4, -2, 2, 0)};
+  c.goal.stance = sole(10, 0, 0);  // off the map
+  FootstepPlan plan = run(c);
+  EXPECT_EQ(plan.status, FootstepStatus::kNoPath);
+  EXPECT_NE(plan.message.find("the goal is 6.00 m from the nearest support surface"), std::string::npos)
+      << plan.message;
+  c.goal.stance.p.x() = std::nan("");
+  EXPECT_EQ(run(c).status, FootstepStatus::kInvalidRequest);
+  c.goal.stance = sole(2, 0);
+  c.goal.position_tolerance = 0;
+  EXPECT_EQ(run(c).status, FootstepStatus::kInvalidRequest);
+  c.goal.position_tolerance = 0.05;
+  c.surfaces.clear();
+  EXPECT_EQ(run(c).status, FootstepStatus::kNoMap);
+}
+
+TEST(FootstepSearch, BudgetsEndTheSearch) {
+  Case c;
+  c.surfaces = {rect(1, -1, 30, -2, 2, 0)};
+  c.goal.stance = sole(25, 0, 0);
+  c.goal.max_expansions = 10;
+  FootstepPlan plan = run(c);
+  EXPECT_EQ(plan.status, FootstepStatus::kNoPath);
+  EXPECT_NE(plan.message.find("within 10 expansions"), std::string::npos) << plan.message;
+  c.goal.max_expansions = 0;
+  c.goal.time_limit = 1e-6;
+  plan = run(c);
+  EXPECT_EQ(plan.status, FootstepStatus::kTimeout) << plan.message;
+}
+
+TEST(FootstepSearch, TheSameMapAndRequestGiveTheSamePlan) {
+  Case c;
+  c.surfaces = {rect(1, -1, 0.25, -1, 1, 0)};
+  for (int k = 0; k < 4; ++k)
+    c.surfaces.push_back(rect(2 + k, 0.25 + 0.28 * k, 0.53 + 0.28 * k, -0.5, 0.5, 0.1 * (k + 1)));
+  c.goal.stance = sole(1.0, 0.1, 0.4, 0.2);
+  const FootstepPlan a = run(c), b = run(c);
+  ASSERT_EQ(a.status, FootstepStatus::kOk) << a.message;
+  ASSERT_EQ(a.steps.size(), b.steps.size());
+  for (size_t k = 0; k < a.steps.size(); ++k) {
+    EXPECT_EQ(a.steps[k].sole.p, b.steps[k].sole.p);
+    EXPECT_EQ(a.steps[k].surface_id, b.steps[k].surface_id);
+  }
+  EXPECT_EQ(a.expansions, b.expansions);
+}
+
+}  // namespace
+}  // namespace mc
