@@ -3,6 +3,7 @@
 // and the normal as the cross product of the vectors between the averaged points left/right and
 // above/below. The box averages inverse depth: on a plane 1/z is linear in (u, v), so its box
 // mean is exactly 1/z at the box centre, at any tilt; two box sums instead of four for x, y, z.
+#include <algorithm>
 #include <cmath>
 
 #include <opencv2/imgproc.hpp>
@@ -79,6 +80,21 @@ void estimate_normals(const PinholeCamera& cam, const Image<float>& depth, const
   for (int u = 0; u < w; ++u) ax[u] = static_cast<float>((u - cam.cx) / cam.fx);
   for (int v = 0; v < h; ++v) by[v] = static_cast<float>((v - cam.cy) / cam.fy);
   const int r = p.normal_offset;
+  // No normal within r of the image border: cleared here, since the images keep their pixels
+  // between frames.
+  auto clear = [&](size_t from, size_t pixels) {
+    std::fill_n(normals.nx.data.begin() + from, pixels, 0.0f);
+    std::fill_n(normals.ny.data.begin() + from, pixels, 0.0f);
+    std::fill_n(normals.nz.data.begin() + from, pixels, 0.0f);
+    std::fill_n(normals.valid.data.begin() + from, pixels, uint8_t{0});
+  };
+  const size_t band = static_cast<size_t>(std::min(r, h)) * w;
+  clear(0, band);
+  clear(static_cast<size_t>(h) * w - band, band);
+  for (int v = r; v < h - r; ++v) {
+    clear(static_cast<size_t>(v) * w, static_cast<size_t>(r));
+    clear(static_cast<size_t>(v) * w + w - r, static_cast<size_t>(r));
+  }
   for (int v = r; v < h - r; ++v) {
     const size_t row = static_cast<size_t>(v) * w;
     const float* zc = zb + row;

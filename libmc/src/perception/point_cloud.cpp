@@ -8,17 +8,19 @@
 
 namespace mc {
 
+// Both are written whole by back_project() and estimate_normals() (whose border pixels stay
+// 0 from the first frame of this size): the pixels are not cleared between frames.
 void OrganizedCloud::resize(int w, int h) {
-  x.resize(w, h);
-  y.resize(w, h);
-  z.resize(w, h);
+  x.reshape(w, h);
+  y.reshape(w, h);
+  z.reshape(w, h);
 }
 
 void NormalImage::resize(int w, int h) {
-  nx.resize(w, h);
-  ny.resize(w, h);
-  nz.resize(w, h);
-  valid.resize(w, h);
+  nx.reshape(w, h);
+  ny.reshape(w, h);
+  nz.reshape(w, h);
+  valid.reshape(w, h);
 }
 
 void undistort_depth(const DepthMultipliers& multipliers, Image<float>& depth) {
@@ -27,7 +29,7 @@ void undistort_depth(const DepthMultipliers& multipliers, Image<float>& depth) {
 
 void smooth_depth(const Image<float>& depth, const SegmentationParams& p, Image<float>& smoothed) {
   const int w = depth.width, h = depth.height;
-  smoothed.resize(w, h);
+  smoothed.reshape(w, h);  // written whole below
   cv::Mat src(h, w, CV_32F, const_cast<float*>(depth.data.data()));
   thread_local cv::Mat valid, blurred, weight;  // kept between frames: no allocation, no page faults
   cv::threshold(src, valid, 0.0, 1.0, cv::THRESH_BINARY);

@@ -48,7 +48,7 @@ void SurfaceSegmenter::segment(const PinholeCamera& cam, const uint16_t* depth, 
   if (!(std::isfinite(up.norm()) && std::fabs(up.norm() - 1) < 1e-3))
     throw std::invalid_argument("the up direction is not a unit vector");
   const int w = cam.width, h = cam.height;
-  raw_.resize(w, h);
+  raw_.reshape(w, h);  // written whole below
   returns_ = 0;
   for (size_t i = 0; i < raw_.size(); ++i) {
     raw_.data[i] = static_cast<float>(depth[i] * depth_unit);
