@@ -65,6 +65,11 @@ target_include_directories(bench_perception SYSTEM PRIVATE ${OPENCV_INCLUDE_DIR}
 target_compile_definitions(bench_perception PRIVATE MC_CONFIG_DIR="${MC_CONFIG_DIR}")
 mc_benchmark(lines $<TARGET_FILE:bench_perception>)
 
+# Footstep planning (Sec. III): has_support() over a stepping-stone field
+add_executable(bench_steps bench_steps.cpp)
+target_link_libraries(bench_steps PRIVATE mc_steps)
+mc_benchmark(lines $<TARGET_FILE:bench_steps>)
+
 # the largest packet loss the balancing robot survives, over two network namespaces (root)
 mc_benchmark(lines env MC_ROOT=${PROJECT_SOURCE_DIR} MC_BUILD_DIR=${PROJECT_BINARY_DIR}
   MC_TEST_LOSS_NETNS=$<TARGET_FILE:test_loss_netns> bash ${CMAKE_CURRENT_SOURCE_DIR}/loss_survived.sh)
