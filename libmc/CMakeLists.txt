@@ -45,9 +45,10 @@ target_include_directories(mc_plan PUBLIC include)
 target_link_libraries(mc_plan PUBLIC mc_stance mc_cbirrt)
 
 # Footstep planning (Sec. III): the steps of the capability map, has_support(), Alg. 2.
-add_library(mc_steps src/steps/step_set.cpp src/steps/support_index.cpp src/steps/footstep_search.cpp)
+add_library(mc_steps src/steps/step_set.cpp src/steps/support_index.cpp src/steps/footstep_search.cpp
+  src/steps/capability_map.cpp)
 target_include_directories(mc_steps PUBLIC include)
-target_link_libraries(mc_steps PUBLIC Eigen3::Eigen)
+target_link_libraries(mc_steps PUBLIC mc_stance Threads::Threads)
 
 # Multi-contact balancing (Sec. VI, eqs. 23-28) and plan references.
 add_library(mc_control src/control/balance_controller.cpp src/control/plan_reference.cpp src/control/plan_follower.cpp

@@ -1,0 +1,183 @@
+#include "mc/steps/capability_map.hpp"
+
+#include <atomic>
+#include <cmath>
+#include <fstream>
+#include <iomanip>
+#include <memory>
+#include <sstream>
+#include <stdexcept>
+#include <thread>
+
+#include "mc/collision/collision_checker.hpp"
+#include "mc/model/kinematics.hpp"
+
+namespace mc {
+
+std::vector<StepCandidate> CapabilityGrid::candidates() const {
+  std::vector<StepCandidate> out;
+  const int nx = static_cast<int>(std::floor((x_max - x_min) / resolution + 1e-9)) + 1;
+  const int ny = static_cast<int>(std::floor((y_max - y_min) / resolution + 1e-9)) + 1;
+  const int nz = static_cast<int>(std::floor((z_max - z_min) / resolution + 1e-9)) + 1;
+  for (int i = 0; i < nx; ++i)
+    for (int j = 0; j < ny; ++j)
+      for (int k = 0; k < nz; ++k)
+        for (int h = 0; h < headings; ++h)
+          out.push_back({x_min + i * resolution, y_min + j * resolution, z_min + k * resolution,
+                         headings > 1 ? -0.5 * heading_span + heading_span * h / (headings - 1) : 0.0});
+  return out;
+}
+
+std::string CapabilityGrid::check() const {
+  std::ostringstream e;
+  if (!(resolution > 0.001))
+    e << "resolution must be > 1 mm";
+  else if (!(x_max >= x_min && y_max >= y_min && z_max >= z_min))
+    e << "each range needs max >= min";
+  else if (headings < 1 || headings > 360)
+    e << "headings must be in [1, 360]";
+  else if (!(heading_span >= 0 && heading_span < 6.3))
+    e << "heading_span must be in [0, 2 pi)";
+  return e.str();
+}
+
+std::string CapabilityOptions::key(const std::string& model_hash, const CapabilityGrid& g) const {
+  // FNV-1a over everything the verdicts depend on.
+  std::ostringstream s;
+  s << std::setprecision(17) << model_hash << "|" << stance_sole << "|" << swing_sole << "|" << g.resolution << " "
+    << g.x_min << " " << g.x_max << " " << g.y_min << " " << g.y_max << " " << g.z_min << " " << g.z_max << " "
+    << g.headings << " " << g.heading_span << "|" << sole_contact.friction << " " << sole_contact.torsional_friction
+    << " " << sole_contact.min_normal_force << " " << sole_contact.rect_min.transpose() << " "
+    << sole_contact.rect_max.transpose() << "|" << stance.collision_distance << " " << stance.joint_limit_margin << " "
+    << stance.singularity_margin << " " << stance.position_tolerance << " " << stance.stability_tolerance << " "
+    << stance.max_iterations << " " << stance.max_restarts << " " << stance.seed;
+  for (const auto& j : stance.singular_joints) s << " " << j;
+  for (auto l : stance.levels) s << " " << static_cast<int>(l);
+  uint64_t h = 1469598103934665603ull;
+  for (unsigned char c : s.str()) h = (h ^ c) * 1099511628211ull;
+  std::ostringstream hex;
+  hex << std::hex << std::setw(16) << std::setfill('0') << h;
+  return hex.str();
+}
+
+struct CapabilityValidator::Impl {
+  const Model& model;
+  CapabilityOptions options;
+  Data data;
+  CollisionChecker self;
+  StanceSolver solver;
+  ComConfiguration initial;
+  Impl(const Model& m, CapabilityOptions o)
+      : model(m), options(std::move(o)), data(m), self(m, {}, Configuration::neutral(m)), solver(m, options.stance) {
+    solver.set_collision_checker(&self);
+    // A standing start between the soles: knees bent as TORO's scenes stand (any robot: joints
+    // named like these are bent a little if present).
+    Configuration c = Configuration::neutral(m);
+    for (const char* side : {"l_", "r_"}) {
+      const int hip = m.joint_index(std::string(side) + "hip_pitch"), knee = m.joint_index(std::string(side) + "knee"),
+                ankle = m.joint_index(std::string(side) + "ankle_pitch");
+      if (hip >= 0 && knee >= 0 && ankle >= 0) c.q[hip] = -0.15, c.q[knee] = 0.3, c.q[ankle] = -0.15;
+    }
+    forward_kinematics(m, data, c);
+    c.base_position.z() = -frame_pose(m, data, m.frame(options.stance_sole)).p.z();
+    initial = to_com_configuration(m, data, c);
+  }
+};
+
+CapabilityValidator::CapabilityValidator(const Model& model, CapabilityOptions options)
+    : impl_(std::make_unique<Impl>(model, std::move(options))) {}
+CapabilityValidator::~CapabilityValidator() = default;
+
+CandidateVerdict CapabilityValidator::validate(const StepCandidate& c) {
+  Impl& m = *impl_;
+  Contact stance = m.options.sole_contact, swing = m.options.sole_contact;
+  stance.end_effector = m.options.stance_sole;
+  stance.pose = Pose();
+  swing.end_effector = m.options.swing_sole;
+  swing.pose.p = Vec3(c.dx, c.dy, c.dz);
+  swing.pose.R = Eigen::AngleAxisd(c.dyaw, Vec3::UnitZ()).toRotationMatrix();
+  // Start between the soles, turned half way.
+  ComConfiguration y0 = m.initial;
+  y0.com += Vec3(0.5 * c.dx, 0.5 * c.dy, 0.5 * c.dz);
+  const std::vector<Contact> both = {stance, swing}, new_foot = {swing};
+  CandidateVerdict v;
+  const StanceResult double_support = m.solver.solve(both, y0);
+  if (!double_support.ok()) {
+    v.reason = "double support: " + double_support.message;
+    return v;
+  }
+  // From the double-support stance, not attracted to it: the CoM has to leave it.
+  const StanceResult onto_new_foot = m.solver.solve(both, double_support.y, nullptr, &new_foot);
+  if (!onto_new_foot.ok()) {
+    v.reason = "the CoM over the new foot: " + onto_new_foot.message;
+    return v;
+  }
+  v.reachable = true;
+  return v;
+}
+
+void CapabilityMap::save(const std::string& path) const {
+  std::ofstream out(path);
+  if (!out) throw std::runtime_error("cannot write the capability map to " + path);
+  out << "mc_capability_map 1\n"
+      << key << "\n"
+      << std::setprecision(17) << grid.resolution << " " << grid.x_min << " " << grid.x_max << " " << grid.y_min << " "
+      << grid.y_max << " " << grid.z_min << " " << grid.z_max << " " << grid.headings << " " << grid.heading_span
+      << "\n"
+      << validated << " " << reachable.size() << "\n";
+  for (const StepCandidate& c : reachable) out << c.dx << " " << c.dy << " " << c.dz << " " << c.dyaw << "\n";
+  if (!out) throw std::runtime_error("failed to write the capability map to " + path);
+}
+
+CapabilityMap CapabilityMap::load(const std::string& path) {
+  std::ifstream in(path);
+  if (!in) throw std::runtime_error("cannot open the capability map " + path);
+  auto fail = [&](int line, const std::string& what) {
+    return std::runtime_error(path + ":" + std::to_string(line) + ": " + what);
+  };
+  std::string magic;
+  int version = 0;
+  if (!(in >> magic >> version) || magic != "mc_capability_map" || version != 1)
+    throw fail(1, "not a capability map (version 1)");
+  CapabilityMap m;
+  CapabilityGrid& g = m.grid;
+  size_t count = 0;
+  if (!(in >> m.key)) throw fail(2, "no key");
+  if (!(in >> g.resolution >> g.x_min >> g.x_max >> g.y_min >> g.y_max >> g.z_min >> g.z_max >> g.headings >>
+        g.heading_span))
+    throw fail(3, "a broken grid line");
+  if (const std::string err = g.check(); !err.empty()) throw fail(3, err);
+  if (!(in >> m.validated >> count) || count > 10000000) throw fail(4, "a broken count line");
+  m.reachable.resize(count);
+  for (size_t i = 0; i < count; ++i) {
+    StepCandidate& c = m.reachable[i];
+    if (!(in >> c.dx >> c.dy >> c.dz >> c.dyaw) || !std::isfinite(c.dx + c.dy + c.dz + c.dyaw))
+      throw fail(static_cast<int>(5 + i), "a broken candidate");
+  }
+  return m;
+}
+
+CapabilityMap build_capability_map(const Model& model, const std::string& model_hash, const CapabilityOptions& options,
+                                   const CapabilityGrid& grid, int threads) {
+  if (const std::string err = grid.check(); !err.empty()) throw std::invalid_argument("capability grid: " + err);
+  const std::vector<StepCandidate> all = grid.candidates();
+  std::vector<char> ok(all.size(), 0);
+  std::atomic<size_t> next{0};
+  auto work = [&] {
+    CapabilityValidator v(model, options);
+    for (size_t i = next++; i < all.size(); i = next++) ok[i] = v.validate(all[i]).reachable;
+  };
+  std::vector<std::thread> pool;
+  for (int t = 1; t < std::max(1, threads); ++t) pool.emplace_back(work);
+  work();
+  for (auto& t : pool) t.join();
+  CapabilityMap m;
+  m.key = options.key(model_hash, grid);
+  m.grid = grid;
+  m.validated = static_cast<int64_t>(all.size());
+  for (size_t i = 0; i < all.size(); ++i)
+    if (ok[i]) m.reachable.push_back(all[i]);
+  return m;
+}
+
+}  // namespace mc
