@@ -144,8 +144,10 @@ class Mapper {
     last_update_ = up;
     out.surfaces = mc::convert::to_msg(map_.world_surfaces(), m.utime);
     ++frames_;
-    if (obstacles_ && (frames_ - 1) % obstacles_every_ == 0) insert_obstacles(job, world_T_camera, out);
-    if (obstacles_ && (frames_ - 1) % publish_every_ == 0) out.obstacles = mc::convert::to_msg(grid_, m.utime);
+    // The obstacles where the map is: the camera pose after the alignment.
+    if (obstacles_ && (frames_ - 1) % obstacles_every_ == 0) insert_obstacles(job, map_.world_T_camera(), out);
+    if (obstacles_ && grid_.initialised() && (frames_ - 1) % publish_every_ == 0)
+      out.obstacles = mc::convert::to_msg(grid_, m.utime);
     return out;
   }
 
@@ -262,7 +264,13 @@ class Worker {
         jobs_.pop_front();
       }
       const auto t0 = std::chrono::steady_clock::now();
-      Output out = mapper_.process(job);
+      Output out;
+      try {
+        out = mapper_.process(job);
+      } catch (const std::exception& e) {  // out of memory, or a bug: reported, the service goes on
+        out = Output{};
+        out.problem = std::string("a frame failed: ") + e.what();
+      }
       const double ms = std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count();
       std::lock_guard<std::mutex> l(mu_);
       ++processed_;

@@ -98,6 +98,7 @@ struct Camera {
   std::deque<Exposure> exposures;
   std::vector<mc::depth_image_t> rendered;
   int64_t dropped = 0;
+  std::string failure;  // why the last exposure that failed did
   bool stop = false;
   static constexpr size_t kMaxQueue = 8;
   std::thread worker;
@@ -128,10 +129,17 @@ struct Camera {
         e = std::move(exposures.front());
         exposures.pop_front();
       }
-      renderer.render(camera, e.world_T_optical, e.primitives, view);
-      sensor.apply(camera, view, e.frame, 0.001, depth);
       mc::depth_image_t msg;
-      mc::convert::to_msg(camera, depth, 0.001, compress, msg);
+      try {
+        renderer.render(camera, e.world_T_optical, e.primitives, view);
+        sensor.apply(camera, view, e.frame, 0.001, depth);
+        mc::convert::to_msg(camera, depth, 0.001, compress, msg);
+      } catch (const std::exception& ex) {  // out of memory, zlib: this exposure is lost, reported
+        std::lock_guard<std::mutex> l(mu);
+        ++dropped;
+        failure = ex.what();
+        continue;
+      }
       msg.utime = e.utime;
       msg.camera_name = frame_name;
       msg.camera_pose = mc::convert::to_msg(e.published_pose);
@@ -144,12 +152,16 @@ struct Camera {
   void publish_rendered() {
     std::vector<mc::depth_image_t> out;
     int64_t lost = 0;
+    std::string why;
     {
       std::lock_guard<std::mutex> l(mu);
       out.swap(rendered);
       std::swap(lost, dropped);
+      std::swap(why, failure);
     }
-    if (lost) svc.report(std::to_string(lost) + " exposures dropped: rendering fell behind the state's time");
+    if (lost)
+      svc.report(std::to_string(lost) + " exposures dropped: " +
+                 (why.empty() ? std::string("rendering fell behind the state's time") : "rendering failed: " + why));
     for (const auto& m : out) svc.publish(mc::channels::CAMERA_DEPTH, m);
   }
 
@@ -170,8 +182,7 @@ struct Camera {
   }
 
   void on_scene(const mc::scene_t& m) {
-    if (m.name == scene_name && m.utime <= scene_utime + 2000000 && !scene.empty()) return;  // unchanged, 1 Hz
-    scene = mc::convert::to_primitives(m);
+    scene = mc::convert::to_primitives(m);  // every SCENE (1 Hz): a scene may change under its name
     scene_name = m.name;
     scene_utime = m.utime;
   }
@@ -182,6 +193,9 @@ struct Camera {
       svc.log().info("EST_ROBOT_STATE time went back from " + std::to_string(last_state_utime) + " to " +
                      std::to_string(s.utime) + " us: exposures start again");
       next_exposure = -1;
+      last_exposure_utime = -1;  // a new run: the drift and the noise start again
+      drift = mc::Pose();
+      frame = 0;
     }
     last_state_utime = s.utime;
     if (next_exposure >= 0 && s.utime < next_exposure) return;
@@ -198,7 +212,8 @@ struct Camera {
     e.world_T_optical = mc::frame_pose(*model, *data, camera_frame);
     e.primitives = scene;
     if (robot_in_view) mc::robot_primitives(*model, *data, static_cast<int>(scene.size()), 0.0, e.primitives);
-    walk_drift(last_exposure_utime < 0 ? 0.0 : 1e-6 * static_cast<double>(s.utime - last_exposure_utime));
+    walk_drift(last_exposure_utime < 0 ? 0.0
+                                       : std::max(0.0, 1e-6 * static_cast<double>(s.utime - last_exposure_utime)));
     last_exposure_utime = s.utime;
     e.published_pose = drift * e.world_T_optical;
     {

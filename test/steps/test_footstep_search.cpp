@@ -209,6 +209,25 @@ TEST(FootstepSearch, RefusesBadRequestsAndReportsNoMap) {
   EXPECT_EQ(run(c).status, FootstepStatus::kNoMap);
 }
 
+TEST(FootstepSearch, AStartAtTheGoalIsAnEmptyPlanEvenOffTheMap) {
+  Case c;
+  c.surfaces = {rect(1, 5, 6, -1, 1, 0)};  // far from the soles
+  c.goal.stance = sole(0, 0, 0);
+  const FootstepPlan plan = run(c);
+  EXPECT_EQ(plan.status, FootstepStatus::kOk) << plan.message;
+  EXPECT_TRUE(plan.steps.empty());
+}
+
+TEST(FootstepSearch, CrossingPlanksAreLinkedThoughNoCornerIsOnTheOther) {
+  // A plus: a plank along x, one along y over its middle, 2 cm higher; the goal at the far end
+  // of the second one is reachable only over the first.
+  Case c;
+  c.surfaces = {rect(1, -0.3, 2.5, -0.3, 0.3, 0), rect(2, 1.4, 2.0, -3.0, 3.0, 0.02)};
+  c.goal.stance = sole(1.7, -2.5, 0.02, -1.57);
+  const SupportIndex index(c.surfaces, 0.3);
+  EXPECT_EQ(index.unreachable(c.left.p, c.right.p, c.goal.stance.p, 0.35, -0.2, 0.2), "");
+}
+
 TEST(FootstepSearch, BudgetsEndTheSearch) {
   Case c;
   c.surfaces = {rect(1, -1, 30, -2, 2, 0)};

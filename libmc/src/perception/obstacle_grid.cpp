@@ -50,10 +50,10 @@ ObstacleGrid::ObstacleGrid(ObstacleGridParams params) : params_(params) {
 void ObstacleGrid::clear() {
   initialised_ = false;
   logodds_.clear();
-  hit_mask_.clear();
+  mask_.clear();
 }
 
-// Marks the voxels from `from` to just before `to` as passed (Amanatides-Woo traversal).
+// Marks the voxels from `from` to just before `to` as passed in this frame (Amanatides-Woo).
 void ObstacleGrid::trace(const Vec3& from, const Vec3& to) {
   const double res = params_.resolution;
   const Vec3 a = (from - origin_) / res, b = (to - origin_) / res;
@@ -68,12 +68,11 @@ void ObstacleGrid::trace(const Vec3& from, const Vec3& to) {
     t_delta[k] = step[k] != 0 ? 1.0 / std::fabs(d[k]) : INFINITY;
     t_max[k] = step[k] != 0 ? next * t_delta[k] : INFINITY;
   }
-  const float miss = static_cast<float>(params_.miss), lo = static_cast<float>(params_.min);
   for (int guard = 0; guard < 4 * 1024; ++guard) {
     if (cell[0] == end[0] && cell[1] == end[1] && cell[2] == end[2]) return;
     if (cell[0] >= 0 && cell[1] >= 0 && cell[2] >= 0 && cell[0] < n_[0] && cell[1] < n_[1] && cell[2] < n_[2]) {
       const size_t c = index(cell[0], cell[1], cell[2]);
-      if (!hit_mask_[c]) logodds_[c] = std::max(lo, logodds_[c] + miss);
+      if (!mask_[c]) mask_[c] = kPassed, passed_cells_.push_back(c);  // a miss once per frame
     }
     const int k = t_max[0] < t_max[1] ? (t_max[0] < t_max[2] ? 0 : 2) : (t_max[1] < t_max[2] ? 1 : 2);
     if (t_max[k] > 1) return;
@@ -94,7 +93,7 @@ int ObstacleGrid::insert(const OrganizedCloud& cloud, const NormalImage& normals
     for (int k = 0; k < 3; ++k) n_[k] = std::max(1, static_cast<int>(std::lround(params_.size[k] / res)));
     origin_ = Vec3(world_T_camera.p.x() - 0.5 * n_[0] * res, world_T_camera.p.y() - 0.5 * n_[1] * res, params_.z_min);
     logodds_.assign(static_cast<size_t>(n_[0]) * n_[1] * n_[2], 0.0f);
-    hit_mask_.assign(logodds_.size(), 0);
+    mask_.assign(logodds_.size(), 0);
     initialised_ = true;
   }
   // The self filter tests a link's bounding sphere first.
@@ -145,8 +144,8 @@ int ObstacleGrid::insert(const OrganizedCloud& cloud, const NormalImage& normals
       if (i < 0 || j < 0 || k < 0 || i >= n_[0] || j >= n_[1] || k >= n_[2]) continue;
       ++hits;
       const size_t cell = index(i, j, k);
-      if (hit_mask_[cell]) continue;
-      hit_mask_[cell] = 1;
+      if (mask_[cell]) continue;
+      mask_[cell] = kHit;
       hit_cells_.push_back(cell);
     }
   }
@@ -154,12 +153,18 @@ int ObstacleGrid::insert(const OrganizedCloud& cloud, const NormalImage& normals
   // frame is not also cleared by it (rays towards the lower part of a riser pass through the
   // voxels of its upper part).
   for (const Vec3& end : ray_ends_) trace(eye, end);
+  const float miss = static_cast<float>(params_.miss), lo = static_cast<float>(params_.min);
+  for (size_t cell : passed_cells_) {
+    logodds_[cell] = std::max(lo, logodds_[cell] + miss);
+    mask_[cell] = 0;
+  }
   for (size_t cell : hit_cells_) {
     logodds_[cell] = std::min(hi, logodds_[cell] + hit);
-    hit_mask_[cell] = 0;
+    mask_[cell] = 0;
   }
   ray_ends_.clear();
   hit_cells_.clear();
+  passed_cells_.clear();
   return hits;
 }
 

@@ -154,7 +154,7 @@ void SurfaceMap::fuse(MapSurface& m, const Observation& o, bool pose_observed, i
     m.centroid = (1 - g) * m.centroid + g * o.centroid;
   m.normal = ((1 - g) * m.normal + g * o.normal).normalized();
   if (m.complete && !pose_observed) {
-    m.centroid -= m.normal.dot(m.centroid - o.centroid) * g * m.normal;  // the plane's offset only
+    if (!o.complete) m.centroid -= m.normal.dot(m.centroid - o.centroid) * g * m.normal;  // the plane's offset only
     ++m.observations;
     m.last_seen_utime = utime;
     return;
@@ -229,11 +229,19 @@ MapUpdate SurfaceMap::update(const std::vector<Surface>& surfaces, const Pose& w
       }
       const Alignment a = align_to_map(pairs, params_.alignment);
       const Pose& T = a.correction;
-      const double angle = Eigen::AngleAxisd(T.R).angle();
-      if (T.p.norm() > params_.max_correction || angle > params_.max_correction) {
+      const Pose total = T * up.correction;  // the frame's correction so far, bounded as a whole
+      const double angle = Eigen::AngleAxisd(total.R).angle();
+      if (total.p.norm() > params_.max_correction || angle > params_.max_correction) {
         std::ostringstream note;
-        note << "alignment of " << T.p.norm() << " m, " << angle << " rad refused: camera pose trusted";
+        note << "alignment of " << total.p.norm() << " m, " << angle << " rad refused: camera pose trusted";
         up.note = note.str();
+        // Back to the prediction, and its matches.
+        map_T_camera_ = up.correction.inverse() * map_T_camera_;
+        up.correction = Pose();
+        up.aligned = false;
+        up.observed_directions = 0;
+        obs = to_map(map_T_camera_);
+        matches = match(obs);
         break;
       }
       up.observed_directions = a.observed_directions;

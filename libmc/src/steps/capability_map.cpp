@@ -2,9 +2,11 @@
 
 #include <atomic>
 #include <cmath>
+#include <exception>
 #include <fstream>
 #include <iomanip>
 #include <memory>
+#include <mutex>
 #include <sstream>
 #include <stdexcept>
 #include <thread>
@@ -163,14 +165,23 @@ CapabilityMap build_capability_map(const Model& model, const std::string& model_
   const std::vector<StepCandidate> all = grid.candidates();
   std::vector<char> ok(all.size(), 0);
   std::atomic<size_t> next{0};
+  std::mutex mu;
+  std::exception_ptr failure;
   auto work = [&] {
-    CapabilityValidator v(model, options);
-    for (size_t i = next++; i < all.size(); i = next++) ok[i] = v.validate(all[i]).reachable;
+    try {
+      CapabilityValidator v(model, options);
+      for (size_t i = next++; i < all.size(); i = next++) ok[i] = v.validate(all[i]).reachable;
+    } catch (...) {  // a frame the model lacks: every thread stops, the first failure is rethrown
+      std::lock_guard<std::mutex> l(mu);
+      if (!failure) failure = std::current_exception();
+      next = all.size();
+    }
   };
   std::vector<std::thread> pool;
   for (int t = 1; t < std::max(1, threads); ++t) pool.emplace_back(work);
   work();
   for (auto& t : pool) t.join();
+  if (failure) std::rethrow_exception(failure);
   CapabilityMap m;
   m.key = options.key(model_hash, grid);
   m.grid = grid;

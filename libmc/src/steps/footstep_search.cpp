@@ -115,6 +115,7 @@ FootstepPlan FootstepSearch::plan(const SupportIndex& map, const Pose& start_lef
     k = (k << 10) | (cell(wrap(yaw_of(f.sole)) + kPi, params_.prune_yaw) & 0x3ff);
     return k ^ (static_cast<uint64_t>(f.surface_id) * 0x9E3779B97F4A7C15ull);
   };
+  if (at_goal(start_left, start_right)) return finish(FootstepStatus::kOk, "");
   if (const std::string why =
           map.unreachable(start_left.p, start_right.p, goal.stance.p, steps_.reach(),
                           steps_.min_dz() - steps_.z_resolution(), steps_.max_dz() + steps_.z_resolution());
@@ -132,7 +133,6 @@ FootstepPlan FootstepSearch::plan(const SupportIndex& map, const Pose& start_lef
   nodes[0].other = 1, nodes[1].other = 0;  // each start's other foot is the other start
   open.push({nodes[0].cost, 0});
   open.push({nodes[1].cost, 1});
-  if (at_goal(start_left, start_right)) return finish(FootstepStatus::kOk, "");
 
   auto distance = [&](const Pose& a, const Pose& b) {
     const Vec3 mid = 0.5 * (a.p + b.p);

@@ -53,13 +53,11 @@ SupportIndex::SupportIndex(const std::vector<StepSurface>& in, double max_tilt, 
   }
   if (surfaces_.empty()) return;
   gx0_ = x0, gy0_ = y0;
-  nx_ = std::max(1, static_cast<int>(std::ceil((x1 - x0) / cell_)));
-  ny_ = std::max(1, static_cast<int>(std::ceil((y1 - y0) / cell_)));
-  if (static_cast<double>(nx_) * ny_ > 4e6) {  // a map kilometres wide: coarser cells
-    cell_ *= std::sqrt(static_cast<double>(nx_) * ny_ / 4e6);
-    nx_ = std::max(1, static_cast<int>(std::ceil((x1 - x0) / cell_)));
-    ny_ = std::max(1, static_cast<int>(std::ceil((y1 - y0) / cell_)));
-  }
+  // Cell counts in double first: a map kilometres wide gets coarser cells, never an overflow.
+  const double cx = std::max(1.0, std::ceil((x1 - x0) / cell_)), cy = std::max(1.0, std::ceil((y1 - y0) / cell_));
+  if (cx * cy > 4e6) cell_ *= std::sqrt(cx * cy / 4e6);
+  nx_ = static_cast<int>(std::min(4e6, std::max(1.0, std::ceil((x1 - x0) / cell_))));
+  ny_ = static_cast<int>(std::min(4e6, std::max(1.0, std::ceil((y1 - y0) / cell_))));
   grid_.assign(static_cast<size_t>(nx_) * ny_, {});
   for (size_t s = 0; s < surfaces_.size(); ++s) {
     const Surface& t = surfaces_[s];
@@ -94,10 +92,22 @@ std::string SupportIndex::unreachable(const Vec3& start_left, const Vec3& start_
       d = std::min(d, segment_distance(x, y, t.px[j], t.py[j], t.px[i], t.py[i]));
     return d;
   };
+  auto cross = [](double ax, double ay, double bx, double by, double cx, double cy) {
+    return (bx - ax) * (cy - ay) - (by - ay) * (cx - ax);
+  };
   auto surface_distance = [&](int a, int b) {
     const Surface &s = surfaces_[a], &t = surfaces_[b];
     if (s.x0 > t.x1 + reach || t.x0 > s.x1 + reach || s.y0 > t.y1 + reach || t.y0 > s.y1 + reach)
       return std::numeric_limits<double>::infinity();
+    // Edges that cross: the polygons overlap although no vertex lies inside the other.
+    for (size_t i = 0, j = s.px.size() - 1; i < s.px.size(); j = i++)
+      for (size_t k = 0, l = t.px.size() - 1; k < t.px.size(); l = k++) {
+        const double d1 = cross(s.px[j], s.py[j], s.px[i], s.py[i], t.px[l], t.py[l]);
+        const double d2 = cross(s.px[j], s.py[j], s.px[i], s.py[i], t.px[k], t.py[k]);
+        const double d3 = cross(t.px[l], t.py[l], t.px[k], t.py[k], s.px[j], s.py[j]);
+        const double d4 = cross(t.px[l], t.py[l], t.px[k], t.py[k], s.px[i], s.py[i]);
+        if (((d1 > 0) != (d2 > 0)) && ((d3 > 0) != (d4 > 0))) return 0.0;
+      }
     double d = std::numeric_limits<double>::infinity();
     for (size_t i = 0; i < s.px.size(); ++i) d = std::min(d, point_distance(b, s.px[i], s.py[i]));
     for (size_t i = 0; i < t.px.size(); ++i) d = std::min(d, point_distance(a, t.px[i], t.py[i]));

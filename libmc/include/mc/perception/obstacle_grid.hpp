@@ -2,7 +2,8 @@
 // world frame, published on OBSTACLE_MAP. Each frame's points that are not on a support surface
 // (risers, step edges, walls, the rail, boxes) and not on the robot itself (its links, inflated by a margin:
 // the self filter) mark their voxel as hit; every ray marks the voxels it passes as free (3D DDA,
-// Amanatides and Woo 1987), except those hit in the same frame. Voxels hold log-odds of occupancy, clamped, as
+// Amanatides and Woo 1987), except those hit in the same frame; each voxel is updated once per
+// frame (a hit or a miss), however many rays meet it. Voxels hold log-odds of occupancy, clamped, as
 // OctoMap's (Hornung et al. 2013) do, so that an obstacle that moves away is cleared again.
 #pragma once
 
@@ -72,8 +73,9 @@ class ObstacleGrid {
   int n_[3] = {0, 0, 0};
   Vec3 origin_ = Vec3::Zero();
   std::vector<float> logodds_;
-  std::vector<uint8_t> hit_mask_;  // voxels hit in the frame being inserted
-  std::vector<size_t> hit_cells_;
+  static constexpr uint8_t kHit = 1, kPassed = 2;
+  std::vector<uint8_t> mask_;  // what the frame being inserted did to each voxel
+  std::vector<size_t> hit_cells_, passed_cells_;
   std::vector<Vec3> ray_ends_;
 };
 
