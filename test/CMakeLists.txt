@@ -228,3 +228,11 @@ add_executable(test_steps steps/test_footstep_search.cpp steps/test_capability_m
 target_link_libraries(test_steps PRIVATE mc_steps GTest::gtest_main)
 target_compile_definitions(test_steps PRIVATE MC_CONFIG_DIR="${MC_CONFIG_DIR}")
 gtest_discover_tests(test_steps DISCOVERY_MODE PRE_TEST)
+add_executable(test_step_planner_udp integration/test_step_planner_udp.cpp)
+target_link_libraries(test_step_planner_udp PRIVATE mc_lcmtypes mc_steps mc_model_file GTest::gtest_main)
+target_include_directories(test_step_planner_udp PRIVATE support)
+target_compile_definitions(test_step_planner_udp PRIVATE MC_CONFIG_DIR="${MC_CONFIG_DIR}"
+  MC_BULLET_SIM="$<TARGET_FILE:bullet_sim>" MC_STEP_PLANNER="$<TARGET_FILE:step_planner>"
+  MC_MODEL_PUBLISHER="$<TARGET_FILE:model_publisher>")
+add_dependencies(test_step_planner_udp bullet_sim step_planner model_publisher)
+gtest_discover_tests(test_step_planner_udp DISCOVERY_MODE PRE_TEST TEST_PREFIX udp. PROPERTIES TIMEOUT 120)

@@ -1,33 +1,16 @@
 // mc_capability_map URDF OUT [--threads N] [--sample N]: builds the capability map of Sec. III-A
 // for the robot of URDF (TORO's soles and constraints: see CapabilityOptions in
-// libmc/include/mc/steps/capability_map.hpp) and writes OUT, keyed by the URDF's content hash.
+// libmc/include/mc/steps/capability_map.hpp) and writes OUT with ROBOT_MODEL's content hash of it.
 // --sample N validates N evenly spread candidates only and prints the estimated full build time.
 #include <chrono>
 #include <cstdio>
 #include <cstdlib>
-#include <fstream>
-#include <sstream>
 #include <string>
 #include <thread>
 
 #include "mc/model/urdf_loader.hpp"
 #include "mc/steps/capability_map.hpp"
-
-namespace {
-
-// FNV-1a 64 of the file's bytes, as model_publisher's content hash.
-std::string content_hash(const std::string& path) {
-  std::ifstream in(path, std::ios::binary);
-  std::stringstream s;
-  s << in.rdbuf();
-  uint64_t h = 1469598103934665603ull;
-  for (unsigned char c : s.str()) h = (h ^ c) * 1099511628211ull;
-  char buf[17];
-  std::snprintf(buf, sizeof buf, "%016llx", static_cast<unsigned long long>(h));
-  return buf;
-}
-
-}  // namespace
+#include "model_file.hpp"
 
 int main(int argc, char** argv) {
   if (argc < 3) {
@@ -67,7 +50,8 @@ int main(int argc, char** argv) {
           ok, n, 1e3 * s / n, all.size(), s / n * all.size() / threads, threads);
       return 0;
     }
-    const mc::CapabilityMap map = mc::build_capability_map(model, content_hash(urdf), o, grid, threads);
+    const mc::CapabilityMap map =
+        mc::build_capability_map(model, mc::read_robot_model(urdf).content_hash, o, grid, threads);
     map.save(out);
     const double s = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
     std::printf("mc_capability_map: %zu of %lld candidates reachable (the paper's TORO map: 42716) -> %s\n",

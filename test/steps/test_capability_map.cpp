@@ -56,6 +56,7 @@ TEST(CapabilityMap, IsTheSameOnOneOrTwoThreadsAndSurvivesASaveAndLoad) {
   one.save(path);
   const CapabilityMap back = CapabilityMap::load(path);
   EXPECT_EQ(back.key, one.key);
+  EXPECT_EQ(back.model_hash, "hash-a");
   ASSERT_EQ(back.reachable.size(), one.reachable.size());
   EXPECT_EQ(back.reachable.back().dyaw, one.reachable.back().dyaw);
   // The key follows the model and the options.

@@ -101,7 +101,13 @@ void validate(const FootstepPlan& plan, const std::vector<StepSurface>& surfaces
     last = f.foot;
   }
   const Vec3 mid = 0.5 * (feet[0].p + feet[1].p);
-  EXPECT_LE((mid - goal.stance.p).head<2>().norm(), goal.position_tolerance);
+  EXPECT_LE((mid - goal.stance.p).norm(), goal.position_tolerance);
+  // No sole under another surface (inside a step).
+  for (const FootPlacement& f : plan.steps)
+    for (const StepSurface& sf : surfaces)
+      if (sf.id != f.surface_id && inside_polygon(sf.polygon, f.sole.p.x(), f.sole.p.y())) {
+        EXPECT_LE(sf.normal.dot(f.sole.p - sf.centroid), 1e-6) << "a sole under surface " << sf.id;
+      }
 }
 
 // TORO's sole (config/robots/toro: the contact rectangle of 0.18 m x 0.09 m), 1 cm margin.
@@ -205,6 +211,10 @@ TEST(FootstepSearch, RefusesBadRequestsAndReportsNoMap) {
   c.goal.position_tolerance = 0;
   EXPECT_EQ(run(c).status, FootstepStatus::kInvalidRequest);
   c.goal.position_tolerance = 0.05;
+  c.goal.stance = sole(2, 0, 0.5);  // over the ground, half a metre up
+  plan = run(c);
+  EXPECT_EQ(plan.status, FootstepStatus::kNoPath);
+  EXPECT_NE(plan.message.find("of its height 0.50 m"), std::string::npos) << plan.message;
   c.surfaces.clear();
   EXPECT_EQ(run(c).status, FootstepStatus::kNoMap);
 }
@@ -247,7 +257,7 @@ TEST(FootstepSearch, TheSameMapAndRequestGiveTheSamePlan) {
   c.surfaces = {rect(1, -1, 0.25, -1, 1, 0)};
   for (int k = 0; k < 4; ++k)
     c.surfaces.push_back(rect(2 + k, 0.25 + 0.28 * k, 0.53 + 0.28 * k, -0.5, 0.5, 0.1 * (k + 1)));
-  c.goal.stance = sole(1.0, 0.1, 0.4, 0.2);
+  c.goal.stance = sole(1.23, 0.1, 0.4, 0.2);  // on the fourth tread
   const FootstepPlan a = run(c), b = run(c);
   ASSERT_EQ(a.status, FootstepStatus::kOk) << a.message;
   ASSERT_EQ(a.steps.size(), b.steps.size());

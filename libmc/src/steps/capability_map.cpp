@@ -122,7 +122,7 @@ void CapabilityMap::save(const std::string& path) const {
   std::ofstream out(path);
   if (!out) throw std::runtime_error("cannot write the capability map to " + path);
   out << "mc_capability_map 1\n"
-      << key << "\n"
+      << key << " " << model_hash << "\n"
       << std::setprecision(17) << grid.resolution << " " << grid.x_min << " " << grid.x_max << " " << grid.y_min << " "
       << grid.y_max << " " << grid.z_min << " " << grid.z_max << " " << grid.headings << " " << grid.heading_span
       << "\n"
@@ -144,7 +144,7 @@ CapabilityMap CapabilityMap::load(const std::string& path) {
   CapabilityMap m;
   CapabilityGrid& g = m.grid;
   size_t count = 0;
-  if (!(in >> m.key)) throw fail(2, "no key");
+  if (!(in >> m.key >> m.model_hash)) throw fail(2, "no key and model hash");
   if (!(in >> g.resolution >> g.x_min >> g.x_max >> g.y_min >> g.y_max >> g.z_min >> g.z_max >> g.headings >>
         g.heading_span))
     throw fail(3, "a broken grid line");
@@ -184,6 +184,7 @@ CapabilityMap build_capability_map(const Model& model, const std::string& model_
   if (failure) std::rethrow_exception(failure);
   CapabilityMap m;
   m.key = options.key(model_hash, grid);
+  m.model_hash = model_hash;
   m.grid = grid;
   m.validated = static_cast<int64_t>(all.size());
   for (size_t i = 0; i < all.size(); ++i)

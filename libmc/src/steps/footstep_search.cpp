@@ -100,10 +100,10 @@ FootstepPlan FootstepSearch::plan(const SupportIndex& map, const Pose& start_lef
     const double yaw = yaw_of(b) + 0.5 * wrap(yaw_of(a) - yaw_of(b));
     return params_.w0 * (goal_xy - Vec3(mid.x(), mid.y(), 0)).norm() + params_.w1 * std::fabs(wrap(goal_yaw - yaw));
   };
-  auto at_goal = [&](const Pose& a, const Pose& b) {
+  auto at_goal = [&](const Pose& a, const Pose& b) {  // Alg. 2: norm(N_new - N_goal) <= thr, in 3D
     const Vec3 mid = 0.5 * (a.p + b.p);
     const double yaw = yaw_of(b) + 0.5 * wrap(yaw_of(a) - yaw_of(b));
-    return (goal_xy - Vec3(mid.x(), mid.y(), 0)).norm() <= goal.position_tolerance &&
+    return (goal.stance.p - mid).norm() <= goal.position_tolerance &&
            std::fabs(wrap(goal_yaw - yaw)) <= goal.yaw_tolerance;
   };
   // Duplicate stances: a node is its stance foot's frame (Sec. III-B), on the pruning grid.

@@ -17,7 +17,8 @@ std::string Footprint::check() const {
   return e.str();
 }
 
-SupportIndex::SupportIndex(const std::vector<StepSurface>& in, double max_tilt, double cell) : cell_(cell) {
+SupportIndex::SupportIndex(const std::vector<StepSurface>& in, double max_tilt, double cell, double headroom)
+    : cell_(cell), headroom_(headroom) {
   const double cos_tilt = std::cos(max_tilt);
   double x0 = std::numeric_limits<double>::infinity(), y0 = x0, x1 = -x0, y1 = -x0;
   for (const StepSurface& s : in) {
@@ -120,10 +121,15 @@ std::string SupportIndex::unreachable(const Vec3& start_left, const Vec3& start_
   std::vector<int> todo;
   const double goal_radius = 0.5 * reach + 0.15;
   double nearest_goal = std::numeric_limits<double>::infinity();
+  // The goal's height: a stance's midpoint lies within half a step's height of its soles.
+  const double goal_dz = 0.5 * std::max(std::fabs(dz_min), std::fabs(dz_max)) + 0.05;
+  bool goal_height = false;
   for (int s = 0; s < n; ++s) {
     const double dg = point_distance(s, goal.x(), goal.y());
     nearest_goal = std::min(nearest_goal, dg);
-    goal_side[s] = dg <= goal_radius;
+    const bool level = std::fabs(height(s, goal.x(), goal.y()) - goal.z()) <= goal_dz;
+    goal_side[s] = dg <= goal_radius && level;
+    goal_height |= goal_side[s];
     if (point_distance(s, start_left.x(), start_left.y()) <= reach ||
         point_distance(s, start_right.x(), start_right.y()) <= reach)
       reached[s] = 1, todo.push_back(s);
@@ -134,6 +140,11 @@ std::string SupportIndex::unreachable(const Vec3& start_left, const Vec3& start_
                   "the goal is %.2f m from the nearest support surface (a stance's feet are within "
                   "%.2f m of its midpoint)",
                   nearest_goal, goal_radius);
+    return buf;
+  }
+  if (!goal_height) {
+    std::snprintf(buf, sizeof buf, "no support surface near the goal is within %.2f m of its height %.2f m", goal_dz,
+                  goal.z());
     return buf;
   }
   if (todo.empty()) return "no support surface within a step of the start soles";
@@ -196,6 +207,13 @@ bool SupportIndex::has_support(double x, double y, double yaw, double z_min, dou
     best_R.col(0) = ex, best_R.col(1) = ey, best_R.col(2) = n;
   }
   if (best < 0) return false;
+  // Not under another surface: a solid's top within `headroom` above the sole (the ground under
+  // a step of the scene, which perception never sees).
+  for (int s : grid_[static_cast<size_t>(j) * nx_ + i]) {
+    if (s == best) continue;
+    const double z = height(s, x, y);
+    if (z > best_z + 1e-3 && z <= best_z + headroom_ && inside(s, x, y)) return false;
+  }
   out.sole.R = best_R;
   out.sole.p = Vec3(x, y, best_z);
   out.surface = best;

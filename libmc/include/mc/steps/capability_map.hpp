@@ -60,7 +60,8 @@ class CapabilityValidator {
 };
 
 struct CapabilityMap {
-  std::string key;  // CapabilityOptions::key of what it was built from
+  std::string key;         // CapabilityOptions::key of what it was built from
+  std::string model_hash;  // content hash of the robot model (ROBOT_MODEL's) it was built for
   CapabilityGrid grid;
   std::vector<StepCandidate> reachable;  // left swing foot relative to the right stance foot
   int64_t validated = 0;                 // candidates tried

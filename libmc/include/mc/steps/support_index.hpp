@@ -37,7 +37,8 @@ class SupportIndex {
  public:
   SupportIndex() = default;
   // Surfaces with fewer than 3 points or tilted beyond `max_tilt` are left out (ignored()).
-  SupportIndex(const std::vector<StepSurface>& surfaces, double max_tilt, double cell = 0.1);
+  // `headroom`: a sole under another surface less than this above it stands inside a solid.
+  SupportIndex(const std::vector<StepSurface>& surfaces, double max_tilt, double cell = 0.1, double headroom = 1.0);
 
   bool empty() const { return surfaces_.empty(); }
   size_t size() const { return surfaces_.size(); }
@@ -46,7 +47,7 @@ class SupportIndex {
   double height(int s, double x, double y) const;
   // A placement of the sole centred over (x, y) with heading `yaw` on a surface whose plane at
   // (x, y) lies within [z_min, z_max]; the highest such surface wins. Returns false when none
-  // holds the whole footprint.
+  // holds the whole footprint, or when another surface lies above the sole within the headroom.
   bool has_support(double x, double y, double yaw, double z_min, double z_max, const Footprint& foot,
                    Placement& out) const;
   // Why no sequence of steps can lead from the start soles to the goal stance, or "" when one may:
@@ -70,7 +71,7 @@ class SupportIndex {
   };
   std::vector<Surface> surfaces_;
   std::vector<std::string> ignored_;
-  double cell_ = 0.1, gx0_ = 0, gy0_ = 0;
+  double cell_ = 0.1, headroom_ = 1.0, gx0_ = 0, gy0_ = 0;
   int nx_ = 0, ny_ = 0;
   std::vector<std::vector<int>> grid_;  // surfaces whose box meets the cell
 };

@@ -1,0 +1,142 @@
+// step_planner as a process over UDP multicast: footsteps up the paper's stairs from the SCENE's
+// box tops (bullet_sim publishes the scene), a goal off the map answered NO_PATH with the reason,
+// and a capability map of another robot model refused as stale (NO_MAP).
+#include <gtest/gtest.h>
+#include <lcm/lcm-cpp.hpp>
+
+#include <chrono>
+#include <cmath>
+#include <fstream>
+#include <functional>
+
+#include "child_process.hpp"
+#include "mc/channels.hpp"
+#include "mc/footstep_plan_t.hpp"
+#include "mc/footstep_request_t.hpp"
+#include "mc/robot_model_t.hpp"
+#include "mc/service_status_t.hpp"
+#include "mc/steps/capability_map.hpp"
+#include "model_file.hpp"
+
+namespace {
+
+using Clock = std::chrono::steady_clock;
+const std::string kConfig = MC_CONFIG_DIR;
+
+// A capability map of TORO's steps as a box (forward -0.1..0.35 m, aside 0.15..0.35 m, +-0.2 m,
+// turning +-0.3 rad): the service reads any map; building the real one takes half an hour.
+std::string write_map() {
+  mc::CapabilityMap m;
+  m.key = "test";
+  m.model_hash = mc::read_robot_model(kConfig + "/robots/toro/toro.urdf").content_hash;  // as model_publisher
+  for (double dx = -0.1; dx <= 0.35 + 1e-9; dx += 0.025)
+    for (double dy = 0.15; dy <= 0.35 + 1e-9; dy += 0.025)
+      for (double dz = -0.2; dz <= 0.2 + 1e-9; dz += 0.025)
+        for (double dyaw = -0.3; dyaw <= 0.3 + 1e-9; dyaw += 0.15) m.reachable.push_back({dx, dy, dz, dyaw});
+  m.validated = static_cast<int64_t>(m.reachable.size());
+  const std::string path = "/tmp/mc_step_planner_udp_map_" + std::to_string(getpid()) + ".txt";
+  m.save(path);
+  return path;
+}
+
+std::string write(const std::string& name, const std::string& text) {
+  const std::string path = "/tmp/mc_step_planner_udp_" + name + "_" + std::to_string(getpid()) + ".yaml";
+  std::ofstream(path) << text;
+  return path;
+}
+
+struct Client {
+  lcm::LCM lcm;
+  std::vector<mc::footstep_plan_t> plans;
+  std::vector<mc::service_status_t> status;
+  explicit Client(const std::string& url) : lcm(url) {
+    lcm.subscribeFunction<mc::footstep_plan_t, Client*>(
+        mc::channels::FOOTSTEP_PLAN,
+        [](const lcm::ReceiveBuffer*, const std::string&, const mc::footstep_plan_t* p, Client* c) {
+          c->plans.push_back(*p);
+        },
+        this);
+    lcm.subscribeFunction<mc::service_status_t, Client*>(
+        mc::channels::MC_STATUS,
+        [](const lcm::ReceiveBuffer*, const std::string&, const mc::service_status_t* s, Client* c) {
+          if (s->name == "step_planner") c->status.push_back(*s);
+        },
+        this);
+  }
+  bool wait(const std::function<bool()>& pred, double timeout = 10.0) {
+    const auto end = Clock::now() + std::chrono::duration<double>(timeout);
+    while (!pred() && Clock::now() < end) lcm.handleTimeout(10);
+    return pred();
+  }
+  bool said(const std::string& text) {
+    return wait([&] {
+      for (const auto& s : status)
+        if (s.message.find(text) != std::string::npos) return true;
+      return false;
+    });
+  }
+  mc::footstep_plan_t ask(int64_t id, double goal_x, double goal_z) {
+    mc::footstep_request_t r{};
+    r.request_id = id;
+    r.start_left.position[1] = 0.095, r.start_right.position[1] = -0.095;  // the scene's start stance
+    r.start_left.orientation[0] = r.start_right.orientation[0] = r.goal.orientation[0] = 1;
+    r.goal.position[0] = goal_x, r.goal.position[2] = goal_z;
+    r.goal_tolerance = 0.05, r.goal_yaw_tolerance = 0.1;
+    const size_t before = plans.size();
+    lcm.publish(mc::channels::FOOTSTEP_REQUEST, &r);
+    EXPECT_TRUE(wait([&] { return plans.size() > before; })) << "no FOOTSTEP_PLAN for request " << id;
+    return plans.empty() ? mc::footstep_plan_t{} : plans.back();
+  }
+};
+
+TEST(StepPlannerUdp, StepsUpThePaperStairsRefusesAGoalOffTheMapAndAStaleMap) {
+  const std::string url = "udpm://239.255.76.67:7827?ttl=0";
+  const std::string map = write_map();
+  const std::string cfg = write("planner", "capability_map: " + map + "\nsurfaces: scene\n");
+  const std::string sim_cfg = write("sim", "urdf: " + kConfig + "/robots/toro/toro.urdf\nscene: " + kConfig +
+                                               "/scenes/stairs_paper.yaml\nmode: lockstep\nfixed_base: true\n");
+  const std::string model_cfg = write("model", "urdf: " + kConfig + "/robots/toro/toro.urdf\nrate: 2.0\n");
+  auto model = std::make_unique<mc::testing::ChildProcess>(
+      std::vector<std::string>{MC_MODEL_PUBLISHER, "--lcm-url", url, "--config", model_cfg});
+  mc::testing::ChildProcess sim({MC_BULLET_SIM, "--lcm-url", url, "--config", sim_cfg});
+  mc::testing::ChildProcess planner({MC_STEP_PLANNER, "--lcm-url", url, "--config", cfg});
+  Client client(url);
+  ASSERT_TRUE(client.said("capability map matches toro")) << "model_publisher's hash is the map's";
+
+  // The top step of config/scenes/stairs_paper.yaml: step_3, x 0.69-0.91, z 0.15.
+  mc::footstep_plan_t plan;
+  ASSERT_TRUE(client.wait([&] {
+    plan = client.ask(1, 0.80, 0.15);
+    if (plan.status != mc::footstep_plan_t::NO_MAP) return true;
+    client.wait([] { return false; }, 0.1);  // the SCENE arrives at 1 Hz
+    return false;
+  }));
+  ASSERT_EQ(plan.status, mc::footstep_plan_t::OK) << plan.message;
+  ASSERT_GE(plan.num_steps, 3);
+  const auto& last = plan.steps.back();
+  EXPECT_NEAR(last.sole_pose.position[2], 0.15, 1e-9) << "on the top step";
+  EXPECT_EQ(last.surface_id, 3) << "the SCENE's fourth shape, step_3";
+  bool on_each[4] = {false, false, false, false};
+  for (const auto& s : plan.steps)
+    if (s.surface_id >= 0 && s.surface_id < 4) on_each[s.surface_id] = true;
+  EXPECT_TRUE(on_each[1] || on_each[2]) << "it climbs the steps, it does not jump them";
+
+  const mc::footstep_plan_t off = client.ask(2, 30.0, 0.0);
+  EXPECT_EQ(off.status, mc::footstep_plan_t::NO_PATH);
+  EXPECT_NE(off.message.find("from the nearest support surface"), std::string::npos) << off.message;
+
+  // Another robot: the map is stale.
+  model->stop();
+  model.reset();
+  mc::robot_model_t other{};
+  other.robot_name = "toro";
+  other.urdf = "<robot name='toro'/>";
+  other.content_hash = "0123456789abcdef";
+  client.lcm.publish(mc::channels::ROBOT_MODEL, &other);
+  EXPECT_TRUE(client.said("the capability map is stale"));
+  const mc::footstep_plan_t stale = client.ask(3, 0.80, 0.15);
+  EXPECT_EQ(stale.status, mc::footstep_plan_t::NO_MAP);
+  EXPECT_NE(stale.message.find("scripts/mc capability"), std::string::npos) << stale.message;
+}
+
+}  // namespace
