@@ -233,6 +233,6 @@ target_link_libraries(test_step_planner_udp PRIVATE mc_lcmtypes mc_steps mc_mode
 target_include_directories(test_step_planner_udp PRIVATE support)
 target_compile_definitions(test_step_planner_udp PRIVATE MC_CONFIG_DIR="${MC_CONFIG_DIR}"
   MC_BULLET_SIM="$<TARGET_FILE:bullet_sim>" MC_STEP_PLANNER="$<TARGET_FILE:step_planner>"
-  MC_MODEL_PUBLISHER="$<TARGET_FILE:model_publisher>")
-add_dependencies(test_step_planner_udp bullet_sim step_planner model_publisher)
+  MC_MODEL_PUBLISHER="$<TARGET_FILE:model_publisher>" MC_CONTACT_PLANNER="$<TARGET_FILE:contact_planner>")
+add_dependencies(test_step_planner_udp bullet_sim step_planner model_publisher contact_planner)
 gtest_discover_tests(test_step_planner_udp DISCOVERY_MODE PRE_TEST TEST_PREFIX udp. PROPERTIES TIMEOUT 120)

@@ -11,11 +11,14 @@
 
 #include "child_process.hpp"
 #include "mc/channels.hpp"
+#include "mc/contact_plan_request_t.hpp"
 #include "mc/footstep_plan_t.hpp"
 #include "mc/footstep_request_t.hpp"
 #include "mc/robot_model_t.hpp"
 #include "mc/service_status_t.hpp"
+#include "mc/sim_command_t.hpp"
 #include "mc/steps/capability_map.hpp"
+#include "mc/whole_body_plan_t.hpp"
 #include "model_file.hpp"
 
 namespace {
@@ -137,6 +140,59 @@ TEST(StepPlannerUdp, StepsUpThePaperStairsRefusesAGoalOffTheMapAndAStaleMap) {
   const mc::footstep_plan_t stale = client.ask(3, 0.80, 0.15);
   EXPECT_EQ(stale.status, mc::footstep_plan_t::NO_MAP);
   EXPECT_NE(stale.message.find("scripts/mc capability"), std::string::npos) << stale.message;
+}
+
+// The two planners together: step_planner's footsteps onto the first step, forwarded as they
+// are to contact_planner (FROM_FOOTSTEPS), come back as a whole-body plan.
+TEST(StepPlannerUdp, ItsFootstepsBecomeAWholeBodyPlan) {
+  const std::string url = "udpm://239.255.76.67:7828?ttl=0";
+  const std::string map = write_map();
+  mc::testing::ChildProcess model({MC_MODEL_PUBLISHER, "--lcm-url", url, "--config",
+                                   write("model2", "urdf: " + kConfig + "/robots/toro/toro.urdf\nrate: 2.0\n")});
+  mc::testing::ChildProcess sim({MC_BULLET_SIM, "--lcm-url", url, "--config",
+                                 write("sim2", "urdf: " + kConfig + "/robots/toro/toro.urdf\nscene: " + kConfig +
+                                                   "/scenes/stairs_paper.yaml\nmode: lockstep\n")});
+  mc::testing::ChildProcess steps({MC_STEP_PLANNER, "--lcm-url", url, "--config",
+                                   write("planner2", "capability_map: " + map + "\nsurfaces: scene\n")});
+  mc::testing::ChildProcess contacts({MC_CONTACT_PLANNER, "--lcm-url", url, "--config",
+                                      write("contacts", "task_dir: " + kConfig +
+                                                            "/tasks\nretries: 1\nstance: {max_restarts: 2, "
+                                                            "singular_joints: [l_knee, r_knee]}\n")});
+  Client client(url);
+  std::vector<mc::whole_body_plan_t> plans;
+  client.lcm.subscribeFunction<mc::whole_body_plan_t, std::vector<mc::whole_body_plan_t>*>(
+      mc::channels::WHOLE_BODY_PLAN,
+      [](const lcm::ReceiveBuffer*, const std::string&, const mc::whole_body_plan_t* p,
+         std::vector<mc::whole_body_plan_t>* out) { out->push_back(*p); },
+      &plans);
+  ASSERT_TRUE(client.said("capability map matches toro"));
+  // The simulator publishes its state on a command (lockstep): the contact planner needs one.
+  mc::sim_command_t reset{};
+  reset.command = mc::sim_command_t::RESET;
+  reset.base_pose.orientation[0] = 1;
+  client.lcm.publish(mc::channels::SIM_COMMAND, &reset);
+  client.wait([] { return false; }, 1.0);
+
+  mc::footstep_plan_t steps_plan;  // onto step_1 (x 0.25-0.47, z 0.05)
+  ASSERT_TRUE(client.wait([&] {
+    steps_plan = client.ask(1, 0.36, 0.05);
+    if (steps_plan.status != mc::footstep_plan_t::NO_MAP) return true;
+    client.wait([] { return false; }, 0.1);
+    return false;
+  }));
+  ASSERT_EQ(steps_plan.status, mc::footstep_plan_t::OK) << steps_plan.message;
+  mc::contact_plan_request_t r{};
+  r.utime = 1;
+  r.request_id = 7;
+  r.mode = mc::contact_plan_request_t::FROM_FOOTSTEPS;
+  r.footsteps = steps_plan.steps;
+  r.num_footsteps = steps_plan.num_steps;
+  r.seed = 1;
+  r.time_limit = 60;
+  client.lcm.publish(mc::channels::CONTACT_PLAN_REQUEST, &r);
+  ASSERT_TRUE(client.wait([&] { return !plans.empty(); }, 90.0)) << "no WHOLE_BODY_PLAN";
+  EXPECT_EQ(plans.back().request_id, 7);
+  EXPECT_EQ(plans.back().status, mc::whole_body_plan_t::OK) << plans.back().message;
 }
 
 }  // namespace
