@@ -142,10 +142,11 @@ class Mapper {
     }
     const mc::MapUpdate up = map_.update(surfaces_, world_T_camera, m.utime);
     last_update_ = up;
-    out.surfaces = mc::convert::to_msg(map_.world_surfaces(), m.utime);
+    const std::vector<mc::MapSurface> world = map_.world_surfaces();
+    out.surfaces = mc::convert::to_msg(world, m.utime);
     ++frames_;
     // The obstacles where the map is: the camera pose after the alignment.
-    if (obstacles_ && (frames_ - 1) % obstacles_every_ == 0) insert_obstacles(job, map_.world_T_camera(), out);
+    if (obstacles_ && (frames_ - 1) % obstacles_every_ == 0) insert_obstacles(job, map_.world_T_camera(), world, out);
     if (obstacles_ && grid_.initialised() && (frames_ - 1) % publish_every_ == 0)
       out.obstacles = mc::convert::to_msg(grid_, m.utime);
     return out;
@@ -155,7 +156,8 @@ class Mapper {
   size_t map_size() const { return map_.surfaces().size(); }
 
  private:
-  void insert_obstacles(const Job& job, const mc::Pose& world_T_camera, Output& out) {
+  void insert_obstacles(const Job& job, const mc::Pose& world_T_camera, const std::vector<mc::MapSurface>& world,
+                        Output& out) {
     // The self filter: the robot's links at the state nearest the image.
     robot_.clear();
     if (!job.state && !told_no_state_) {
@@ -179,11 +181,7 @@ class Mapper {
     labels_.clear();
     mc::add_support_planes(surfaces_, world_T_camera, support_);
     for (const mc::Surface& s : surfaces_) labels_.push_back(s.label);
-    for (const mc::MapSurface& s : map_.world_surfaces()) {
-      double r = 0;
-      for (const mc::Vec3& q : s.boundary) r = std::max(r, (q - s.centroid).norm());
-      support_.push_back({s.centroid, s.normal, r});
-    }
+    mc::add_support_planes(world, support_);
     grid_.insert(segmenter_.cloud(), segmenter_.normals(), segmenter_.labels(), labels_, support_, world_T_camera,
                  robot_);
   }

@@ -57,11 +57,7 @@ struct Frames {
     std::vector<int32_t> labels;
     add_support_planes(surfaces, ps.camera_pose, support);
     for (const Surface& s : surfaces) labels.push_back(s.label);
-    for (const MapSurface& m : map.world_surfaces()) {
-      double r = 0;
-      for (const Vec3& q : m.boundary) r = std::max(r, (q - m.centroid).norm());
-      support.push_back({m.centroid, m.normal, r});
-    }
+    add_support_planes(map.world_surfaces(), support);
     grid.insert(seg.cloud(), seg.normals(), seg.labels(), labels, support, ps.camera_pose,
                 self_filter ? robot() : std::vector<RenderPrimitive>{});
   }

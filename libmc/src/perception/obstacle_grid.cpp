@@ -43,6 +43,14 @@ void add_support_planes(const std::vector<Surface>& surfaces, const Pose& world_
   }
 }
 
+void add_support_planes(const std::vector<MapSurface>& surfaces, std::vector<SupportPlane>& out) {
+  for (const MapSurface& s : surfaces) {
+    double r2 = 0;
+    for (const Vec3& q : s.boundary) r2 = std::max(r2, (q - s.centroid).squaredNorm());
+    out.push_back({s.centroid, s.normal, std::sqrt(r2)});
+  }
+}
+
 ObstacleGrid::ObstacleGrid(ObstacleGridParams params) : params_(params) {
   if (const std::string err = params_.check(); !err.empty()) throw std::invalid_argument("obstacle grid: " + err);
 }

@@ -14,6 +14,7 @@
 #include "mc/model/spatial.hpp"
 #include "mc/perception/depth_renderer.hpp"
 #include "mc/perception/segmentation.hpp"
+#include "mc/perception/surface_map.hpp"
 
 namespace mc {
 
@@ -39,6 +40,8 @@ struct SupportPlane {
 };
 void add_support_planes(const std::vector<Surface>& frame_surfaces, const Pose& world_T_camera,
                         std::vector<SupportPlane>& out);
+// ... and the map's (SurfaceMap::world_surfaces()).
+void add_support_planes(const std::vector<MapSurface>& world_surfaces, std::vector<SupportPlane>& out);
 
 class ObstacleGrid {
  public:
