@@ -292,6 +292,8 @@ TEST(PerceptionUdp, ThirtyHertzOfDepthNoneLostTreadsMappedBadImagesRefusedReplay
     ASSERT_TRUE(c.wait([&] { return c.map_raw.size() >= good_images; }, 30.0))
         << c.map_raw.size() << " of " << good_images;
     finals.push_back(c.map_raw.back());
+    // These mappers never heard a robot state: they say the self filter is off.
+    EXPECT_TRUE(Client::said(c.mapper_status, "no EST_ROBOT_STATE near the images' time"));
   }
   std::remove(log.c_str());
   EXPECT_EQ(finals[0], finals[1]) << "the same images, the same map";
