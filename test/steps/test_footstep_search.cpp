@@ -5,6 +5,7 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <random>
 
 #include "mc/steps/footstep_search.hpp"
 
@@ -106,7 +107,7 @@ void validate(const FootstepPlan& plan, const std::vector<StepSurface>& surfaces
   for (const FootPlacement& f : plan.steps)
     for (const StepSurface& sf : surfaces)
       if (sf.id != f.surface_id && inside_polygon(sf.polygon, f.sole.p.x(), f.sole.p.y())) {
-        EXPECT_LE(sf.normal.dot(f.sole.p - sf.centroid), 1e-6) << "a sole under surface " << sf.id;
+        EXPECT_GE(sf.normal.dot(f.sole.p - sf.centroid), -1e-6) << "a sole under surface " << sf.id;
       }
 }
 
@@ -168,6 +169,26 @@ TEST(FootstepSearch, StepsFromStoneToStone) {
   const FootstepPlan plan = run(c);
   validate(plan, c.surfaces, c.left, c.right, c.goal, toro_params());
 }
+
+class Debris : public ::testing::TestWithParam<unsigned> {};
+
+TEST_P(Debris, CrossesAFieldOfBlocksOverOrAroundThem) {
+  // Ground with 14 blocks of 0.25-0.6 m, 0.03-0.15 m high, scattered over the way (seeded).
+  std::mt19937 rng(GetParam());
+  std::uniform_real_distribution<double> x(0.4, 3.0), y(-0.9, 0.9), side(0.25, 0.6), h(0.03, 0.15);
+  Case c;
+  c.surfaces = {rect(1, -1, 4.5, -1.5, 1.5, 0)};
+  for (int k = 0; k < 14; ++k) {
+    const double x0 = x(rng), y0 = y(rng);
+    c.surfaces.push_back(rect(2 + k, x0, x0 + side(rng), y0, y0 + side(rng), h(rng)));
+  }
+  c.goal.stance = sole(3.8, 0, 0);
+  const FootstepPlan plan = run(c);
+  validate(plan, c.surfaces, c.left, c.right, c.goal, toro_params());
+  std::printf("debris seed %u: %zu steps, %d expansions, %.2f ms\n", GetParam(), plan.steps.size(), plan.expansions,
+              plan.planning_time * 1e3);
+}
+INSTANTIATE_TEST_SUITE_P(Seeds, Debris, ::testing::Values(1u, 2u, 3u, 4u, 5u));
 
 TEST(FootstepSearch, SolesFollowARamp) {
   Case c;
