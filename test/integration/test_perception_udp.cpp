@@ -154,16 +154,19 @@ TEST(PerceptionUdp, ThirtyHertzOfDepthNoneLostTreadsMappedBadImagesRefusedReplay
   for (int i = 0; i < 200 && !std::ifstream(log).good(); ++i)
     std::this_thread::sleep_for(std::chrono::milliseconds(10));
   ASSERT_TRUE(std::ifstream(log).good()) << "lcm-logger did not start";
+  Client client(url);
+  // The mapper first, subscribed (its first heartbeat comes after its subscriptions) before
+  // camera_sim exists: camera_sim may render the simulator's first state before any tick, and
+  // that image must reach the mapper too.
+  mc::testing::ChildProcess mapper({MC_SURFACE_MAPPER, "--lcm-url", url, "--config", mapper_config("live", "latest")});
+  ASSERT_TRUE(client.wait([&] { return !client.mapper_status.empty(); }, 20.0)) << "surface_mapper did not start";
   mc::testing::ChildProcess model({MC_MODEL_PUBLISHER, "--lcm-url", url, "--config", model_cfg});
   mc::testing::ChildProcess sim({MC_BULLET_SIM, "--lcm-url", url, "--config", sim_cfg});
   // The schema's defaults are config/services/camera_sim.yaml's; zlib makes an image ~4x fewer
   // datagrams (two cores, five processes: fewer chances to lose one).
   mc::testing::ChildProcess camera({MC_CAMERA_SIM, "--lcm-url", url, "--config", write("camera", "compress: true\n")});
-  mc::testing::ChildProcess mapper({MC_SURFACE_MAPPER, "--lcm-url", url, "--config", mapper_config("live", "latest")});
-  Client client(url);
   // camera_sim needs ROBOT_MODEL and SCENE before it renders: step until the first image.
-  // Everyone up (a heartbeat: subscribed) before the first tick.
-  ASSERT_TRUE(client.wait([&] { return !client.mapper_status.empty() && !client.camera_status.empty(); }, 20.0));
+  ASSERT_TRUE(client.wait([&] { return !client.camera_status.empty(); }, 20.0)) << "camera_sim did not start";
   for (int i = 0; i < 2000 && client.depth_utime.empty(); ++i) {
     client.step(1);
     client.wait([] { return false; }, 0.01);
@@ -179,19 +182,22 @@ TEST(PerceptionUdp, ThirtyHertzOfDepthNoneLostTreadsMappedBadImagesRefusedReplay
     while (Clock::now() < due) client.lcm.handleTimeout(1);
   }
   // Exposures on the grid of 1/30 s from the first, in the state's time: each at the first
-  // state at or after its instant (1 ms ticks), none skipped. A state lost on the way (UDP, two
-  // cores shared by five processes) delays one exposure by a tick or two, never the grid.
+  // state at or after its instant (1 ms ticks), none skipped. The 34 states of a step arrive in a
+  // burst, more than LCM holds per subscription by default (30: the runtime asks for 1000); a
+  // state still lost on the way would delay one exposure by a tick or two, never the grid.
   ASSERT_TRUE(client.wait([&] { return client.depth_utime.size() > first + frames / 2; }));
-  const int64_t u0 = client.depth_utime.front(), period = 33333;
+  const int64_t u0 = client.depth_utime.front();
   int64_t last_k = 0, late = 0;
   for (size_t i = 1; i < client.depth_utime.size(); ++i) {
-    const int64_t t = client.depth_utime[i] - u0, k = t / period, offset = t - k * period;
+    // Instant k is at k/30 s exactly (integer maths: no drift of a rounded period).
+    const int64_t t = client.depth_utime[i] - u0, k = t * 30 / 1000000, instant = (k * 1000000 + 29) / 30;
+    const int64_t offset = t - (instant + 999) / 1000 * 1000;  // after the first 1 ms tick at or after it
     EXPECT_EQ(k, last_k + 1) << "image " << i << " at " << t << " us: an exposure skipped or doubled";
-    EXPECT_LE(offset, 3000) << "image " << i << " at " << t << " us: late for its instant " << k * period;
+    EXPECT_LE(offset, 3000) << "image " << i << " at " << t << " us: late for its instant " << instant;
     late += offset >= 1000;
     last_k = k;
   }
-  const int64_t expected = (client.last_state_utime - u0) / period + 1;
+  const int64_t expected = (client.last_state_utime - u0) * 30 / 1000000 + 1;
   EXPECT_NEAR(static_cast<double>(client.depth_utime.size()), static_cast<double>(expected), 1.0)
       << "one image per exposure up to the last state";
   std::printf("%zu exposures, %lld a tick or more late (states lost on the way)\n", client.depth_utime.size(),

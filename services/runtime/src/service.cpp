@@ -56,6 +56,10 @@ std::string usage(const ServiceInfo& info) {
 }
 
 constexpr auto kMinStatusInterval = std::chrono::milliseconds(50);  // at most 20 immediate reports/s
+// Messages LCM holds per subscription until the handler runs; LCM's default of 30 is 30 ms of a
+// 1 kHz stream, less than one lockstep burst of 34 ticks (a 30 Hz camera frame of states):
+// beyond it LCM drops silently. 1000 holds a second of 1 kHz states.
+constexpr int kSubscriptionQueue = 1000;
 constexpr size_t kMaxNameLength = 64;                               // of an instance name (--name)
 
 }  // namespace
@@ -122,12 +126,13 @@ bool Service::stopping() const {
 void Service::add_subscription(const std::string& channel, std::unique_ptr<Subscription> sub) {
   Subscription* raw = sub.get();
   subscriptions_.push_back(std::move(sub));
-  lcm_->subscribeFunction<Subscription*>(
+  lcm::Subscription* lcm_sub = lcm_->subscribeFunction<Subscription*>(
       channel,
       [](const lcm::ReceiveBuffer* rbuf, const std::string& ch, Subscription* s) {
         s->on_raw(rbuf->data, rbuf->data_size, Received{ch, rbuf->recv_utime, rbuf->data_size});
       },
       raw);
+  if (lcm_sub) lcm_sub->setQueueCapacity(kSubscriptionQueue);
 }
 
 void Service::reject(const std::string& channel, const std::string& reason) {
