@@ -60,7 +60,7 @@ constexpr auto kMinStatusInterval = std::chrono::milliseconds(50);  // at most 2
 // 1 kHz stream, less than one lockstep burst of 34 ticks (a 30 Hz camera frame of states):
 // beyond it LCM drops silently. 1000 holds a second of 1 kHz states.
 constexpr int kSubscriptionQueue = 1000;
-constexpr size_t kMaxNameLength = 64;                               // of an instance name (--name)
+constexpr size_t kMaxNameLength = 64;  // of an instance name (--name)
 
 }  // namespace
 
