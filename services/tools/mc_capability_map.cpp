@@ -1,7 +1,7 @@
 // mc_capability_map URDF OUT [--threads N] [--sample N]: builds the capability map of Sec. III-A
 // for the robot of URDF (TORO's soles and constraints: see CapabilityOptions in
 // libmc/include/mc/steps/capability_map.hpp) and writes OUT with ROBOT_MODEL's content hash of it.
-// --sample N validates N evenly spread candidates only and prints the estimated full build time.
+// --sample N validates one line of candidates in N only and prints the estimated full build time.
 #include <chrono>
 #include <cstdio>
 #include <cstdlib>
@@ -37,17 +37,15 @@ int main(int argc, char** argv) {
     const mc::CapabilityGrid grid;
     const auto all = grid.candidates();
     const auto t0 = std::chrono::steady_clock::now();
-    if (sample > 0) {
-      mc::CapabilityValidator v(model, o);
-      int ok = 0;
-      const size_t stride = std::max<size_t>(1, all.size() / static_cast<size_t>(sample));
-      int n = 0;
-      for (size_t i = 0; i < all.size() && n < sample; i += stride, ++n) ok += v.validate(all[i]).reachable;
+    if (sample > 0) {  // every sample-th line of candidates along x
+      const mc::CapabilityMap part =
+          mc::build_capability_map(model, "sample", o, grid, threads, static_cast<size_t>(sample));
       const double s = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
       std::printf(
-          "mc_capability_map: %d of %d sampled candidates reachable, %.1f ms each; the full grid of %zu would "
-          "take %.0f s on %d threads\n",
-          ok, n, 1e3 * s / n, all.size(), s / n * all.size() / threads, threads);
+          "mc_capability_map: %zu of %lld sampled candidates reachable (one line in %d), %.2f ms each on %d "
+          "threads; the full grid of %zu would take %.0f s\n",
+          part.reachable.size(), static_cast<long long>(part.validated), sample, 1e3 * s / part.validated, threads,
+          all.size(), s / part.validated * all.size());
       return 0;
     }
     const mc::CapabilityMap map =

@@ -53,6 +53,7 @@ std::string CapabilityOptions::key(const std::string& model_hash, const Capabili
     << sole_contact.rect_max.transpose() << "|" << stance.collision_distance << " " << stance.joint_limit_margin << " "
     << stance.singularity_margin << " " << stance.position_tolerance << " " << stance.stability_tolerance << " "
     << stance.max_iterations << " " << stance.max_restarts << " " << stance.seed;
+  s << "|lines-along-x-warm-1";  // how the build searches (CapabilityValidator::validate, build_capability_map)
   for (const auto& j : stance.singular_joints) s << " " << j;
   for (auto l : stance.levels) s << " " << static_cast<int>(l);
   uint64_t h = 1469598103934665603ull;
@@ -67,11 +68,21 @@ struct CapabilityValidator::Impl {
   CapabilityOptions options;
   Data data;
   CollisionChecker self;
-  StanceSolver solver;
+  StanceSolver solver, warm_solver;  // the second without restarts
   ComConfiguration initial;
+  static StanceOptions without_restarts(StanceOptions o) {
+    o.max_restarts = 0;
+    return o;
+  }
   Impl(const Model& m, CapabilityOptions o)
-      : model(m), options(std::move(o)), data(m), self(m, {}, Configuration::neutral(m)), solver(m, options.stance) {
+      : model(m),
+        options(std::move(o)),
+        data(m),
+        self(m, {}, Configuration::neutral(m)),
+        solver(m, options.stance),
+        warm_solver(m, without_restarts(options.stance)) {
     solver.set_collision_checker(&self);
+    warm_solver.set_collision_checker(&self);
     // A standing start between the soles: knees bent as TORO's scenes stand (any robot: joints
     // named like these are bent a little if present).
     Configuration c = Configuration::neutral(m);
@@ -90,31 +101,39 @@ CapabilityValidator::CapabilityValidator(const Model& model, CapabilityOptions o
     : impl_(std::make_unique<Impl>(model, std::move(options))) {}
 CapabilityValidator::~CapabilityValidator() = default;
 
-CandidateVerdict CapabilityValidator::validate(const StepCandidate& c) {
+CandidateVerdict CapabilityValidator::validate(const StepCandidate& c, const CandidateVerdict* neighbour) {
   Impl& m = *impl_;
+  if (neighbour && !neighbour->reachable) neighbour = nullptr;
+  StanceSolver& solver = neighbour ? m.warm_solver : m.solver;
   Contact stance = m.options.sole_contact, swing = m.options.sole_contact;
   stance.end_effector = m.options.stance_sole;
   stance.pose = Pose();
   swing.end_effector = m.options.swing_sole;
   swing.pose.p = Vec3(c.dx, c.dy, c.dz);
   swing.pose.R = Eigen::AngleAxisd(c.dyaw, Vec3::UnitZ()).toRotationMatrix();
-  // Start between the soles, turned half way.
+  // Start between the soles, turned half way (or at the neighbour's stance).
   ComConfiguration y0 = m.initial;
   y0.com += Vec3(0.5 * c.dx, 0.5 * c.dy, 0.5 * c.dz);
   const std::vector<Contact> both = {stance, swing}, new_foot = {swing};
   CandidateVerdict v;
-  const StanceResult double_support = m.solver.solve(both, y0);
+  const StanceResult double_support = solver.solve(both, neighbour ? neighbour->double_support : y0);
+  v.iterations = double_support.iterations;
   if (!double_support.ok()) {
     v.reason = "double support: " + double_support.message;
     return v;
   }
-  // From the double-support stance, not attracted to it: the CoM has to leave it.
-  const StanceResult onto_new_foot = m.solver.solve(both, double_support.y, nullptr, &new_foot);
+  // From the double-support stance (or the neighbour's over its new foot), not attracted to it:
+  // the CoM has to leave it.
+  const StanceResult onto_new_foot =
+      solver.solve(both, neighbour ? neighbour->over_new_foot : double_support.y, nullptr, &new_foot);
+  v.iterations += onto_new_foot.iterations;
   if (!onto_new_foot.ok()) {
     v.reason = "the CoM over the new foot: " + onto_new_foot.message;
     return v;
   }
   v.reachable = true;
+  v.double_support = double_support.y;
+  v.over_new_foot = onto_new_foot.y;
   return v;
 }
 
@@ -160,9 +179,16 @@ CapabilityMap CapabilityMap::load(const std::string& path) {
 }
 
 CapabilityMap build_capability_map(const Model& model, const std::string& model_hash, const CapabilityOptions& options,
-                                   const CapabilityGrid& grid, int threads) {
+                                   const CapabilityGrid& grid, int threads, size_t line_stride) {
   if (const std::string err = grid.check(); !err.empty()) throw std::invalid_argument("capability grid: " + err);
+  if (line_stride < 1) throw std::invalid_argument("capability map: line_stride must be >= 1");
   const std::vector<StepCandidate> all = grid.candidates();
+  // candidates() orders x outermost: line `l` (a y, z and heading) holds all[i * lines + l].
+  const size_t nx = static_cast<size_t>(std::floor((grid.x_max - grid.x_min) / grid.resolution + 1e-9)) + 1;
+  const size_t lines = all.size() / nx;
+  size_t start = 0;  // the x nearest dx = 0
+  for (size_t i = 1; i < nx; ++i)
+    if (std::fabs(all[i * lines].dx) < std::fabs(all[start * lines].dx)) start = i;
   std::vector<char> ok(all.size(), 0);
   std::atomic<size_t> next{0};
   std::mutex mu;
@@ -170,11 +196,23 @@ CapabilityMap build_capability_map(const Model& model, const std::string& model_
   auto work = [&] {
     try {
       CapabilityValidator v(model, options);
-      for (size_t i = next++; i < all.size(); i = next++) ok[i] = v.validate(all[i]).reachable;
+      for (size_t l = line_stride * next++; l < lines; l = line_stride * next++) {
+        const CandidateVerdict first = v.validate(all[start * lines + l]);
+        ok[start * lines + l] = first.reachable;
+        for (int dir : {1, -1}) {
+          CandidateVerdict last = first;  // the last reachable one on this side
+          for (long i = static_cast<long>(start) + dir; i >= 0 && i < static_cast<long>(nx); i += dir) {
+            const size_t at = static_cast<size_t>(i) * lines + l;
+            CandidateVerdict verdict = v.validate(all[at], &last);
+            ok[at] = verdict.reachable;
+            if (verdict.reachable) last = std::move(verdict);
+          }
+        }
+      }
     } catch (...) {  // a frame the model lacks: every thread stops, the first failure is rethrown
       std::lock_guard<std::mutex> l(mu);
       if (!failure) failure = std::current_exception();
-      next = all.size();
+      next = lines;
     }
   };
   std::vector<std::thread> pool;
@@ -186,7 +224,7 @@ CapabilityMap build_capability_map(const Model& model, const std::string& model_
   m.key = options.key(model_hash, grid);
   m.model_hash = model_hash;
   m.grid = grid;
-  m.validated = static_cast<int64_t>(all.size());
+  m.validated = static_cast<int64_t>(nx * ((lines + line_stride - 1) / line_stride));
   for (size_t i = 0; i < all.size(); ++i)
     if (ok[i]) m.reachable.push_back(all[i]);
   return m;

@@ -45,6 +45,10 @@ struct CapabilityOptions {
 struct CandidateVerdict {
   bool reachable = false;
   std::string reason;  // which stance failed and why, when not reachable
+  // When reachable: the double-support stance and the one with the CoM over the new foot, the
+  // warm start of a neighbouring candidate.
+  ComConfiguration double_support, over_new_foot;
+  int iterations = 0;  // of the stance IK, over both stances and every restart
 };
 
 // One validator per thread (it owns a stance solver and a self-collision checker).
@@ -52,7 +56,11 @@ class CapabilityValidator {
  public:
   CapabilityValidator(const Model& model, CapabilityOptions options);
   ~CapabilityValidator();
-  CandidateVerdict validate(const StepCandidate& c);
+  // From a standing start between the soles (options.stance.max_restarts restarts), or, given
+  // `neighbour` (a reachable candidate one grid step away), from its two stances without
+  // restarts: a stance next to a valid one is reached from it in a few iterations, and one that
+  // is not is at the edge of the workspace, where random restarts are not what finds it.
+  CandidateVerdict validate(const StepCandidate& c, const CandidateVerdict* neighbour = nullptr);
 
  private:
   struct Impl;
@@ -70,9 +78,13 @@ struct CapabilityMap {
   StepSet steps() const { return StepSet(reachable, grid.resolution); }
 };
 
-// Validates every candidate of `grid` on `threads` threads (each its own validator); the result
-// does not depend on the number of threads.
+// Validates every candidate of `grid` on `threads` threads (each its own validator). Lines of
+// candidates along x (one per y, z and heading) are the work items: a line starts at the
+// candidate nearest dx = 0 from a standing start and sweeps outwards both ways, each candidate
+// warm-started from the last reachable one on its side. The result does not depend on the
+// number of threads. With `line_stride` > 1 every line_stride-th line only (`validated` counts
+// them): a sample of the build's time and yield.
 CapabilityMap build_capability_map(const Model& model, const std::string& model_hash, const CapabilityOptions& options,
-                                   const CapabilityGrid& grid, int threads);
+                                   const CapabilityGrid& grid, int threads, size_t line_stride = 1);
 
 }  // namespace mc
