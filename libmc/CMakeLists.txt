@@ -46,7 +46,7 @@ target_link_libraries(mc_plan PUBLIC mc_stance mc_cbirrt)
 
 # Footstep planning (Sec. III): the steps of the capability map, has_support(), Alg. 2.
 add_library(mc_steps src/steps/step_set.cpp src/steps/support_index.cpp src/steps/footstep_search.cpp
-  src/steps/capability_map.cpp)
+  src/steps/capability_map.cpp src/steps/terrain_family.cpp)
 target_include_directories(mc_steps PUBLIC include)
 target_link_libraries(mc_steps PUBLIC mc_stance Threads::Threads)
 

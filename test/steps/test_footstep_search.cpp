@@ -8,6 +8,7 @@
 #include <random>
 
 #include "mc/steps/footstep_search.hpp"
+#include "mc/steps/terrain_family.hpp"
 
 namespace mc {
 namespace {
@@ -93,7 +94,9 @@ void validate(const FootstepPlan& plan, const std::vector<StepSurface>& surfaces
     ASSERT_NE(on, nullptr) << where << ": surface " << f.surface_id;
     EXPECT_NEAR(on->normal.dot(f.sole.p - on->centroid), 0, 1e-9) << where;
     EXPECT_NEAR((f.sole.R.col(2) - on->normal).norm(), 0, 1e-9) << where;
-    const double a = 0.5 * p.foot.length + p.foot.margin, b = 0.5 * p.foot.width + p.foot.margin;
+    // Less 1 nm: a footprint at a polygon's edge (the search's grid meets it exactly) is on it,
+    // and rotated maps put such a corner a rounding error either side.
+    const double a = 0.5 * p.foot.length + p.foot.margin - 1e-9, b = 0.5 * p.foot.width + p.foot.margin - 1e-9;
     for (int q = 0; q < 4; ++q) {
       const Vec3 corner = f.sole * Vec3((q & 1) ? a : -a, (q & 2) ? b : -b, 0);
       EXPECT_TRUE(inside_polygon(on->polygon, corner.x(), corner.y())) << where << " corner " << q;
@@ -287,6 +290,87 @@ TEST(FootstepSearch, TheSameMapAndRequestGiveTheSamePlan) {
     EXPECT_EQ(a.steps[k].surface_id, b.steps[k].surface_id);
   }
   EXPECT_EQ(a.expansions, b.expansions);
+}
+
+// Every family, 24 seeded cases each (placed at random headings): each case has a path by
+// construction, so each must be planned and pass the validator; a failure prints what was drawn.
+class Family : public ::testing::TestWithParam<std::string> {};
+
+TEST_P(Family, EveryGeneratedCaseIsPlannedAndValid) {
+  int ok = 0, n = 0;
+  size_t steps = 0;
+  for (uint64_t seed = 1; seed <= 24; ++seed, ++n) {
+    const TerrainCase t = make_terrain(GetParam(), seed);
+    Case c;
+    c.surfaces = t.surfaces, c.left = t.start_left, c.right = t.start_right;
+    c.goal.stance = t.goal;
+    const FootstepPlan plan = run(c);
+    SCOPED_TRACE(GetParam() + " seed " + std::to_string(seed) + ": " + t.description);
+    EXPECT_EQ(plan.status, FootstepStatus::kOk) << plan.message;
+    if (plan.status != FootstepStatus::kOk) continue;
+    validate(plan, c.surfaces, c.left, c.right, c.goal, toro_params());
+    ++ok, steps += plan.steps.size();
+  }
+  std::printf("%s: %d of %d planned, %.1f steps on average\n", GetParam().c_str(), ok, n,
+              ok ? static_cast<double>(steps) / ok : 0.0);
+}
+INSTANTIATE_TEST_SUITE_P(Terrain, Family, ::testing::ValuesIn(terrain_families()));
+
+TEST(FootstepSearch, AMixedCourseIsTwentyStepsAndMore) {
+  for (uint64_t seed = 1; seed <= 5; ++seed) {
+    const TerrainCase t = make_terrain("mixed", seed);
+    Case c;
+    c.surfaces = t.surfaces, c.left = t.start_left, c.right = t.start_right;
+    c.goal.stance = t.goal;
+    const FootstepPlan plan = run(c);
+    SCOPED_TRACE(t.description);
+    validate(plan, c.surfaces, c.left, c.right, c.goal, toro_params());
+    EXPECT_GE(plan.steps.size(), 20u);
+  }
+}
+
+TEST(FootstepSearch, AStepCheckDropsTheStepsItRefuses) {
+  // Stairs of 0.15 m rises: a robot that cannot step up more than 0.1 m has no path; one that
+  // can is planned with the checked steps only, and the lazy check sees few of the stances.
+  Case c;
+  c.surfaces = {rect(1, -1, 0.25, -1, 1, 0)};
+  for (int k = 0; k < 3; ++k)
+    c.surfaces.push_back(rect(2 + k, 0.25 + 0.28 * k, 0.53 + 0.28 * k, -0.5, 0.5, 0.15 * (k + 1)));
+  c.surfaces.push_back(rect(10, 1.09, 2.0, -1, 1, 0.6));
+  c.goal.stance = sole(1.5, 0, 0.6);
+  const FootstepSearch search(box_steps(), toro_params());
+  const SupportIndex index(c.surfaces, 0.3);
+  int64_t seen = 0;
+  FootstepGoal budget = c.goal;
+  budget.max_expansions = 2000;  // the ground alone holds ~10^5 stances: not searched to the end
+  const FootstepPlan low = search.plan(index, c.left, c.right, budget, [&](const StepCandidate& s) {
+    ++seen;
+    return s.dz <= 0.1;
+  });
+  EXPECT_EQ(low.status, FootstepStatus::kNoPath) << low.message;
+  EXPECT_EQ(low.checks, seen);
+  EXPECT_GT(low.refused, 0);
+  std::vector<StepCandidate> taken;
+  const FootstepPlan high = search.plan(index, c.left, c.right, c.goal, [&](const StepCandidate& s) {
+    taken.push_back(s);
+    return s.dz <= 0.16;
+  });
+  ASSERT_EQ(high.status, FootstepStatus::kOk) << high.message;
+  validate(high, c.surfaces, c.left, c.right, c.goal, toro_params());
+  EXPECT_LT(high.checks, high.validations / 20) << "checked when expanded, not when generated";
+  // Every step of the plan was checked, as the left-swing candidate it is.
+  Pose feet[2] = {c.left, c.right};
+  for (const FootPlacement& f : high.steps) {
+    const StepCandidate s = relative_step(feet[static_cast<int>(other(f.foot))], f.sole, f.foot);
+    bool checked = false;
+    for (const StepCandidate& t : taken)
+      checked |=
+          std::fabs(t.dx - s.dx) + std::fabs(t.dy - s.dy) + std::fabs(t.dz - s.dz) + std::fabs(t.dyaw - s.dyaw) < 1e-12;
+    EXPECT_TRUE(checked);
+    EXPECT_GE(s.dy, 0.15 - 1e-9) << "mirrored to a left swing foot";
+    EXPECT_LE(s.dz, 0.16);
+    feet[static_cast<int>(f.foot)] = f.sole;
+  }
 }
 
 }  // namespace

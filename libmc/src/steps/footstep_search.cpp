@@ -48,6 +48,14 @@ double yaw_of(const Pose& sole) {
   return std::atan2(sole.R(1, 0), sole.R(0, 0));
 }
 
+StepCandidate relative_step(const Pose& stance, const Pose& swing, Foot swing_foot) {
+  const double yaw = yaw_of(stance), c = std::cos(yaw), s = std::sin(yaw);
+  const Vec3 d = swing.p - stance.p;
+  StepCandidate step{c * d.x() + s * d.y(), -s * d.x() + c * d.y(), d.z(), wrap(yaw_of(swing) - yaw)};
+  if (swing_foot == Foot::kRight) step.dy = -step.dy, step.dyaw = -step.dyaw;
+  return step;
+}
+
 std::string FootstepSearchParams::check() const {
   std::ostringstream e;
   if (!(w0 >= 0 && w1 >= 0 && w2 >= 0))
@@ -69,7 +77,7 @@ FootstepSearch::FootstepSearch(StepSet steps, FootstepSearchParams params) : ste
 }
 
 FootstepPlan FootstepSearch::plan(const SupportIndex& map, const Pose& start_left, const Pose& start_right,
-                                  const FootstepGoal& goal) const {
+                                  const FootstepGoal& goal, const StepCheck& check) const {
   using Clock = std::chrono::steady_clock;
   const auto t0 = Clock::now();
   FootstepPlan out;
@@ -149,6 +157,13 @@ FootstepPlan FootstepSearch::plan(const SupportIndex& map, const Pose& start_lef
     open.pop();
     ++out.expansions;
     const Node cur = nodes[best];
+    auto refuse = [&](const Node& n) {  // the checked step from n's other foot to n's foot
+      ++out.checks;
+      const bool ok = check(relative_step(nodes[n.other].foot.sole, n.foot.sole, n.foot.foot));
+      out.refused += !ok;
+      return !ok;
+    };
+    if (check && cur.parent >= 0 && refuse(cur)) continue;
     const Pose& stance = cur.foot.sole;
     const Foot swing = other(cur.foot.foot);
     const double stance_yaw = yaw_of(stance), c = std::cos(stance_yaw), s = std::sin(stance_yaw);
@@ -171,7 +186,7 @@ FootstepPlan FootstepSearch::plan(const SupportIndex& map, const Pose& start_lef
       n.cost = state_cost(l, r) + n.path;
       nodes.push_back(n);
       const int id = static_cast<int>(nodes.size()) - 1;
-      if (at_goal(l, r)) {
+      if (at_goal(l, r) && !(check && refuse(n))) {
         // Backward traversal of the graph.
         for (int k = id; nodes[k].parent >= 0; k = nodes[k].parent) out.steps.push_back(nodes[k].foot);
         std::reverse(out.steps.begin(), out.steps.end());

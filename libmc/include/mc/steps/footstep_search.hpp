@@ -11,6 +11,7 @@
 #pragma once
 
 #include <cstdint>
+#include <functional>
 #include <string>
 #include <vector>
 
@@ -58,9 +59,19 @@ struct FootstepPlan {
   std::vector<FootPlacement> steps;  // in order, the start stance excluded
   double cost = 0;                   // eq. (1) at the goal
   int expansions = 0;
-  int64_t validations = 0;   // has_support() calls
+  int64_t validations = 0;  // has_support() calls
+  int64_t checks = 0;       // StepCheck calls, and how many refused the step
+  int64_t refused = 0;
   double planning_time = 0;  // [s]
 };
+
+// A check of one step before the search builds on it, for searches without a capability map:
+// the swing sole relative to the stance sole (stance heading frame, mirrored to a left swing
+// foot as the step set's candidates are). Returns whether the robot can take it.
+using StepCheck = std::function<bool(const StepCandidate& step)>;
+
+// The step from `stance` to `swing` as a left-swing candidate of the step set.
+StepCandidate relative_step(const Pose& stance, const Pose& swing, Foot swing_foot);
 
 class FootstepSearch {
  public:
@@ -70,8 +81,10 @@ class FootstepSearch {
 
   // From the soles' poses at the start (their headings and positions; they need not be on the
   // map) to the goal over `surfaces`.
+  // With `check`, each stance is checked when it is expanded (lazily: most stances generated are
+  // never expanded) and a goal stance when it is generated; one that fails is dropped.
   FootstepPlan plan(const SupportIndex& surfaces, const Pose& start_left, const Pose& start_right,
-                    const FootstepGoal& goal) const;
+                    const FootstepGoal& goal, const StepCheck& check = nullptr) const;
 
  private:
   StepSet steps_;
