@@ -1,5 +1,6 @@
 # step_planner: footsteps over the support surfaces (Sec. III).
-capability_map: ../robots/toro/capability_map.txt   # scripts/mc capability makes it (about 26 min)
+capability_map: ../robots/toro/capability_map.txt   # scripts/mc capability makes it (about 20 min)
+capability_options: ../robots/toro/capability.yaml # what it must have been built with (its key)
 surfaces: map             # map: SURFACE_MAP (perceived); scene: the SCENE's box tops (ground truth)
 foot: {length: 0.18, width: 0.09, margin: 0.01}     # [m] TORO's sole; margin: Sec. VIII
 w0: 1.0                   # eq. (2) distance to the goal

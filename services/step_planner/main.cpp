@@ -4,6 +4,7 @@
 //   out: FOOTSTEP_PLAN (each step with its surface id), MC_STATUS
 // The capability map (scripts/mc capability) is loaded at start; a map built for another model
 // than ROBOT_MODEL's is refused with the reason (NO_MAP) until it is rebuilt.
+#include "capability_config.hpp"
 #include "mc/convert/geometry.hpp"
 #include "mc/convert/perception.hpp"
 #include "mc/footstep_plan_t.hpp"
@@ -21,8 +22,10 @@ using mc::rt::Service;
 
 mc::rt::ConfigSchema schema() {
   mc::rt::ConfigSchema s;
-  s.add("capability_map", std::string("../robots/toro/capability_map.txt"),
-        "the robot's capability map, relative to this file (scripts/mc capability makes it)");
+  s.add("capability_map", std::string("robots/toro/capability_map.txt"),
+        "the robot's capability map, relative to this file or, by default, config/ (scripts/mc capability makes it)");
+  s.add("capability_options", std::string("robots/toro/capability.yaml"),
+        "what the map must have been built with (its key), relative to this file or config/");
   s.add("surfaces", std::string("map"), "map (SURFACE_MAP, perceived) or scene (SCENE's box tops, ground truth)");
   s.add("foot.length", 0.18, "[m] of the sole (TORO: its contact rectangle)", 0.01, 1.0);
   s.add("foot.width", 0.09, "[m]", 0.01, 1.0);
@@ -72,6 +75,7 @@ int main(int argc, char** argv) {
         } catch (const std::exception& e) {
           throw std::runtime_error(std::string(e.what()) + " (scripts/mc capability makes it)");
         }
+        const mc::CapabilityConfig built_with = mc::load_capability_config(c.path("capability_options"));
         mc::FootstepSearchParams p;
         p.foot.length = c.get<double>("foot.length"), p.foot.width = c.get<double>("foot.width");
         p.foot.margin = c.get<double>("foot.margin");
@@ -86,21 +90,24 @@ int main(int argc, char** argv) {
         std::string model_problem = "no ROBOT_MODEL yet: the capability map's robot is unconfirmed";
         mc::SupportIndex index;
         int64_t surfaces_utime = -1;
-        svc.subscribe<mc::robot_model_t>(
-            mc::channels::ROBOT_MODEL, [&](const mc::robot_model_t& m, const mc::rt::Received&) {
-              const std::string was = model_problem;
-              model_problem = m.content_hash == capability.model_hash
-                                  ? ""
-                                  : "the capability map is stale: built for model " + capability.model_hash +
-                                        ", ROBOT_MODEL " + m.robot_name + " is " + m.content_hash +
-                                        " (scripts/mc capability rebuilds it)";
-              if (model_problem != was) {
-                if (model_problem.empty())
-                  svc.set_state(Service::State::kOk, "capability map matches " + m.robot_name);
-                else
-                  svc.report(model_problem);
-              }
-            });
+        svc.subscribe<mc::robot_model_t>(mc::channels::ROBOT_MODEL, [&](const mc::robot_model_t& m,
+                                                                        const mc::rt::Received&) {
+          const std::string was = model_problem;
+          if (m.content_hash != capability.model_hash)
+            model_problem = "the capability map is stale: built for model " + capability.model_hash + ", ROBOT_MODEL " +
+                            m.robot_name + " is " + m.content_hash + " (scripts/mc capability rebuilds it)";
+          else if (built_with.options.key(m.content_hash, built_with.grid) != capability.key)
+            model_problem = "the capability map is stale: built with other options than " + built_with.source +
+                            " (scripts/mc capability rebuilds it)";
+          else
+            model_problem = "";
+          if (model_problem != was) {
+            if (model_problem.empty())
+              svc.set_state(Service::State::kOk, "capability map matches " + m.robot_name);
+            else
+              svc.report(model_problem);
+          }
+        });
         if (surfaces_from == "map")
           svc.subscribe<mc::surface_map_t>(mc::channels::SURFACE_MAP,
                                            [&](const mc::surface_map_t& m, const mc::rt::Received&) {

@@ -11,4 +11,4 @@ add_executable(mc_calibrate_depth mc_calibrate_depth.cpp)
 target_link_libraries(mc_calibrate_depth PRIVATE mc_convert mc_perception)
 
 add_executable(mc_capability_map mc_capability_map.cpp)
-target_link_libraries(mc_capability_map PRIVATE mc_steps mc_model_file)
+target_link_libraries(mc_capability_map PRIVATE mc_steps mc_model_file mc_capability_config)

@@ -1,25 +1,26 @@
-// mc_capability_map URDF OUT [--threads N] [--sample N]: builds the capability map of Sec. III-A
-// for the robot of URDF (TORO's soles and constraints: see CapabilityOptions in
-// libmc/include/mc/steps/capability_map.hpp) and writes OUT with ROBOT_MODEL's content hash of it.
-// --sample N validates one line of candidates in N only and prints the estimated full build time.
+// mc_capability_map URDF OPTIONS OUT [--threads N] [--sample N]: builds the capability map of
+// Sec. III-A for the robot of URDF with the soles, constraints and grid of OPTIONS (a robot's
+// capability.yaml, e.g. config/robots/toro/capability.yaml) and writes OUT, keyed by
+// ROBOT_MODEL's content hash of URDF and the options. --sample N validates one line of
+// candidates in N only and prints the estimated full build time.
 #include <chrono>
 #include <cstdio>
 #include <cstdlib>
 #include <string>
 #include <thread>
 
+#include "capability_config.hpp"
 #include "mc/model/urdf_loader.hpp"
-#include "mc/steps/capability_map.hpp"
 #include "model_file.hpp"
 
 int main(int argc, char** argv) {
-  if (argc < 3) {
-    std::fprintf(stderr, "usage: mc_capability_map URDF OUT [--threads N] [--sample N]\n");
+  if (argc < 4) {
+    std::fprintf(stderr, "usage: mc_capability_map URDF OPTIONS.yaml OUT [--threads N] [--sample N]\n");
     return 2;
   }
-  const std::string urdf = argv[1], out = argv[2];
+  const std::string urdf = argv[1], options = argv[2], out = argv[3];
   int threads = static_cast<int>(std::max(1u, std::thread::hardware_concurrency())), sample = 0;
-  for (int i = 3; i + 1 < argc; i += 2) {
+  for (int i = 4; i + 1 < argc; i += 2) {
     const std::string flag = argv[i];
     if (flag == "--threads")
       threads = std::atoi(argv[i + 1]);
@@ -28,33 +29,26 @@ int main(int argc, char** argv) {
     else
       return std::fprintf(stderr, "mc_capability_map: unknown option %s\n", flag.c_str()), 2;
   }
+  if (threads < 1 || sample < 0) return std::fprintf(stderr, "mc_capability_map: --threads >= 1, --sample >= 0\n"), 2;
   try {
     const mc::Model model = mc::load_urdf_file(urdf);
-    mc::CapabilityOptions o;
-    o.stance.singular_joints = {"l_knee", "r_knee"};
-    o.sole_contact.friction = 0.7, o.sole_contact.torsional_friction = 0.02, o.sole_contact.min_normal_force = 10;
-    o.sole_contact.rect_min = {-0.09, -0.045}, o.sole_contact.rect_max = {0.09, 0.045};
-    const mc::CapabilityGrid grid;
-    const auto all = grid.candidates();
-    const auto t0 = std::chrono::steady_clock::now();
-    if (sample > 0) {  // every sample-th line of candidates along x
-      const mc::CapabilityMap part =
-          mc::build_capability_map(model, "sample", o, grid, threads, static_cast<size_t>(sample));
-      const double s = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+    const mc::CapabilityConfig cfg = mc::load_capability_config(options);
+    const size_t all = cfg.grid.candidates().size();
+    const std::string hash = mc::read_robot_model(urdf).content_hash;
+    const mc::CapabilityMap map = mc::build_capability_map(model, sample > 0 ? "sample" : hash, cfg.options, cfg.grid,
+                                                           threads, static_cast<size_t>(std::max(1, sample)));
+    if (sample > 0) {
       std::printf(
           "mc_capability_map: %zu of %lld sampled candidates reachable (one line in %d), %.2f ms each on %d "
           "threads; the full grid of %zu would take %.0f s\n",
-          part.reachable.size(), static_cast<long long>(part.validated), sample, 1e3 * s / part.validated, threads,
-          all.size(), s / part.validated * all.size());
+          map.reachable.size(), static_cast<long long>(map.validated), sample, 1e3 * map.build_seconds / map.validated,
+          threads, all, map.build_seconds / map.validated * all);
       return 0;
     }
-    const mc::CapabilityMap map =
-        mc::build_capability_map(model, mc::read_robot_model(urdf).content_hash, o, grid, threads);
     map.save(out);
-    const double s = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
     std::printf("mc_capability_map: %zu of %lld candidates reachable (the paper's TORO map: 42716) -> %s\n",
                 map.reachable.size(), static_cast<long long>(map.validated), out.c_str());
-    std::printf("BENCH capability_map_build %.1f s\n", s);
+    std::printf("BENCH capability_map_build %.1f s\n", map.build_seconds);
     return 0;
   } catch (const std::exception& e) {
     std::fprintf(stderr, "mc_capability_map: %s\n", e.what());

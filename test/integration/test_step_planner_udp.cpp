@@ -9,6 +9,7 @@
 #include <fstream>
 #include <functional>
 
+#include "capability_config.hpp"
 #include "child_process.hpp"
 #include "mc/channels.hpp"
 #include "mc/contact_plan_request_t.hpp"
@@ -27,17 +28,19 @@ using Clock = std::chrono::steady_clock;
 const std::string kConfig = MC_CONFIG_DIR;
 
 // A capability map of TORO's steps as a box (forward -0.1..0.35 m, aside 0.15..0.35 m, +-0.2 m,
-// turning +-0.3 rad): the service reads any map; building the real one takes half an hour.
-std::string write_map() {
+// turning +-0.3 rad): the service reads any map with the right key; building the real one takes
+// twenty minutes. `key` empty: the key of TORO's options (config/robots/toro/capability.yaml).
+std::string write_map(const std::string& key = "", const std::string& name = "map") {
   mc::CapabilityMap m;
-  m.key = "test";
   m.model_hash = mc::read_robot_model(kConfig + "/robots/toro/toro.urdf").content_hash;  // as model_publisher
+  const mc::CapabilityConfig toro = mc::load_capability_config(kConfig + "/robots/toro/capability.yaml");
+  m.key = key.empty() ? toro.options.key(m.model_hash, toro.grid) : key;
   for (double dx = -0.1; dx <= 0.35 + 1e-9; dx += 0.025)
     for (double dy = 0.15; dy <= 0.35 + 1e-9; dy += 0.025)
       for (double dz = -0.2; dz <= 0.2 + 1e-9; dz += 0.025)
         for (double dyaw = -0.3; dyaw <= 0.3 + 1e-9; dyaw += 0.15) m.reachable.push_back({dx, dy, dz, dyaw});
   m.validated = static_cast<int64_t>(m.reachable.size());
-  const std::string path = "/tmp/mc_step_planner_udp_map_" + std::to_string(getpid()) + ".txt";
+  const std::string path = "/tmp/mc_step_planner_udp_" + name + "_" + std::to_string(getpid()) + ".txt";
   m.save(path);
   return path;
 }
@@ -140,6 +143,17 @@ TEST(StepPlannerUdp, StepsUpThePaperStairsRefusesAGoalOffTheMapAndAStaleMap) {
   const mc::footstep_plan_t stale = client.ask(3, 0.80, 0.15);
   EXPECT_EQ(stale.status, mc::footstep_plan_t::NO_MAP);
   EXPECT_NE(stale.message.find("scripts/mc capability"), std::string::npos) << stale.message;
+  planner.stop();
+
+  // The right robot, but a map built with other options (another key): stale too.
+  mc::testing::ChildProcess model2({MC_MODEL_PUBLISHER, "--lcm-url", url, "--config", model_cfg});
+  mc::testing::ChildProcess planner2(
+      {MC_STEP_PLANNER, "--lcm-url", url, "--config",
+       write("planner_other", "capability_map: " + write_map("0123456789abcdef", "other") + "\nsurfaces: scene\n")});
+  EXPECT_TRUE(client.said("built with other options than"));
+  const mc::footstep_plan_t other_options = client.ask(4, 0.80, 0.15);
+  EXPECT_EQ(other_options.status, mc::footstep_plan_t::NO_MAP);
+  EXPECT_NE(other_options.message.find("capability.yaml"), std::string::npos) << other_options.message;
 }
 
 // The two planners together: step_planner's footsteps onto the first step, forwarded as they

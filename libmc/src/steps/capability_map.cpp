@@ -1,6 +1,8 @@
 #include "mc/steps/capability_map.hpp"
 
+#include <algorithm>
 #include <atomic>
+#include <chrono>
 #include <cmath>
 #include <exception>
 #include <fstream>
@@ -140,8 +142,8 @@ CandidateVerdict CapabilityValidator::validate(const StepCandidate& c, const Can
 void CapabilityMap::save(const std::string& path) const {
   std::ofstream out(path);
   if (!out) throw std::runtime_error("cannot write the capability map to " + path);
-  out << "mc_capability_map 1\n"
-      << key << " " << model_hash << "\n"
+  out << "mc_capability_map 2\n"
+      << key << " " << model_hash << " " << build_seconds << " " << threads << "\n"
       << std::setprecision(17) << grid.resolution << " " << grid.x_min << " " << grid.x_max << " " << grid.y_min << " "
       << grid.y_max << " " << grid.z_min << " " << grid.z_max << " " << grid.headings << " " << grid.heading_span
       << "\n"
@@ -158,12 +160,13 @@ CapabilityMap CapabilityMap::load(const std::string& path) {
   };
   std::string magic;
   int version = 0;
-  if (!(in >> magic >> version) || magic != "mc_capability_map" || version != 1)
-    throw fail(1, "not a capability map (version 1)");
+  if (!(in >> magic >> version) || magic != "mc_capability_map" || (version != 1 && version != 2))
+    throw fail(1, "not a capability map (version 1 or 2)");
   CapabilityMap m;
   CapabilityGrid& g = m.grid;
   size_t count = 0;
   if (!(in >> m.key >> m.model_hash)) throw fail(2, "no key and model hash");
+  if (version == 2 && !(in >> m.build_seconds >> m.threads)) throw fail(2, "no build time and threads");
   if (!(in >> g.resolution >> g.x_min >> g.x_max >> g.y_min >> g.y_max >> g.z_min >> g.z_max >> g.headings >>
         g.heading_span))
     throw fail(3, "a broken grid line");
@@ -182,6 +185,7 @@ CapabilityMap build_capability_map(const Model& model, const std::string& model_
                                    const CapabilityGrid& grid, int threads, size_t line_stride) {
   if (const std::string err = grid.check(); !err.empty()) throw std::invalid_argument("capability grid: " + err);
   if (line_stride < 1) throw std::invalid_argument("capability map: line_stride must be >= 1");
+  const auto t0 = std::chrono::steady_clock::now();
   const std::vector<StepCandidate> all = grid.candidates();
   // candidates() orders x outermost: line `l` (a y, z and heading) holds all[i * lines + l].
   const size_t nx = static_cast<size_t>(std::floor((grid.x_max - grid.x_min) / grid.resolution + 1e-9)) + 1;
@@ -225,6 +229,8 @@ CapabilityMap build_capability_map(const Model& model, const std::string& model_
   m.model_hash = model_hash;
   m.grid = grid;
   m.validated = static_cast<int64_t>(nx * ((lines + line_stride - 1) / line_stride));
+  m.threads = std::max(1, threads);
+  m.build_seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
   for (size_t i = 0; i < all.size(); ++i)
     if (ok[i]) m.reachable.push_back(all[i]);
   return m;

@@ -73,6 +73,8 @@ struct CapabilityMap {
   CapabilityGrid grid;
   std::vector<StepCandidate> reachable;  // left swing foot relative to the right stance foot
   int64_t validated = 0;                 // candidates tried
+  double build_seconds = 0;              // how long the build took, on `threads` threads
+  int threads = 0;
   void save(const std::string& path) const;
   static CapabilityMap load(const std::string& path);  // errors name the file and the line
   StepSet steps() const { return StepSet(reachable, grid.resolution); }
