@@ -69,6 +69,11 @@ mc_benchmark(lines $<TARGET_FILE:bench_perception>)
 add_executable(bench_steps bench_steps.cpp)
 target_link_libraries(bench_steps PRIVATE mc_steps)
 mc_benchmark(lines $<TARGET_FILE:bench_steps>)
+# ... and whole plans with TORO's capability map (built on the first run when missing or stale)
+add_executable(bench_step_plan bench_step_plan.cpp)
+target_link_libraries(bench_step_plan PRIVATE mc_steps mc_model mc_model_file mc_capability_config)
+mc_benchmark(lines $<TARGET_FILE:bench_step_plan> ${MC_CONFIG_DIR}/robots/toro/toro.urdf
+  ${MC_CONFIG_DIR}/robots/toro/capability.yaml ${MC_CONFIG_DIR}/robots/toro/capability_map.txt)
 
 # the largest packet loss the balancing robot survives, over two network namespaces (root)
 mc_benchmark(lines env MC_ROOT=${PROJECT_SOURCE_DIR} MC_BUILD_DIR=${PROJECT_BINARY_DIR}
