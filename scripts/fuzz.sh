@@ -42,6 +42,21 @@ start channel_monitor "$BUILD/services/channel_monitor/channel_monitor" "$ROOT/c
 start camera_sim "$BUILD/sim/camera_sim/camera_sim" "$ROOT/config/services/camera_sim.yaml"
 sed "s|^multipliers:.*|multipliers: ''|" "$ROOT/config/services/surface_mapper.yaml" >"$tmp/surface_mapper.yaml"
 start surface_mapper "$BUILD/services/surface_mapper/surface_mapper" "$tmp/surface_mapper.yaml"
+# step_planner with a capability map of TORO's steps as a box (the real one takes twenty minutes
+# to build), keyed as a real map so that requests reach the search
+read -r key hash < <("$BUILD/services/tools/mc_capability_map" "$ROOT/config/robots/toro/toro.urdf" \
+  "$ROOT/config/robots/toro/capability.yaml" - --key)
+awk -v key="$key" -v hash="$hash" 'BEGIN {
+  n = 0
+  for (i = 0; i <= 18; i++) for (j = 0; j <= 8; j++) for (k = 0; k <= 16; k++) for (h = 0; h <= 4; h++)
+    line[n++] = sprintf("%.3f %.3f %.3f %.2f", -0.1 + 0.025 * i, 0.15 + 0.025 * j, -0.2 + 0.025 * k, -0.3 + 0.15 * h)
+  print "mc_capability_map 2"; print key, hash, 0, 1
+  print "0.025 -0.2 0.45 0.1 0.45 -0.2 0.2 18 2.6179938779914944"; print n, n
+  for (m = 0; m < n; m++) print line[m]
+}' >"$tmp/capability_map.txt"
+printf 'capability_map: %s\ncapability_options: %s\nsurfaces: map\n' "$tmp/capability_map.txt" \
+  "$ROOT/config/robots/toro/capability.yaml" >"$tmp/step_planner.yaml"
+start step_planner "$BUILD/services/step_planner/step_planner" "$tmp/step_planner.yaml"
 
 heartbeats() { LCM_DEFAULT_URL=$url "$BUILD/services/tools/mc_tool" status --timeout "${1:-2.5}" 2>/dev/null || true; }
 for i in $(seq 1 20); do

@@ -1,8 +1,9 @@
-// mc_capability_map URDF OPTIONS OUT [--threads N] [--sample N]: builds the capability map of
+// mc_capability_map URDF OPTIONS OUT [--threads N] [--sample N] [--key]: builds the capability map of
 // Sec. III-A for the robot of URDF with the soles, constraints and grid of OPTIONS (a robot's
 // capability.yaml, e.g. config/robots/toro/capability.yaml) and writes OUT, keyed by
 // ROBOT_MODEL's content hash of URDF and the options. --sample N validates one line of
-// candidates in N only and prints the estimated full build time.
+// candidates in N only and prints the estimated full build time. --key prints the key and the
+// model hash a map of URDF and OPTIONS must have, and builds nothing.
 #include <chrono>
 #include <cstdio>
 #include <cstdlib>
@@ -20,8 +21,15 @@ int main(int argc, char** argv) {
   }
   const std::string urdf = argv[1], options = argv[2], out = argv[3];
   int threads = static_cast<int>(std::max(1u, std::thread::hardware_concurrency())), sample = 0;
-  for (int i = 4; i + 1 < argc; i += 2) {
+  bool key_only = false;
+  for (int i = 4; i < argc; i += 2) {
     const std::string flag = argv[i];
+    if (flag == "--key") {
+      key_only = true;
+      --i;
+      continue;
+    }
+    if (i + 1 >= argc) return std::fprintf(stderr, "mc_capability_map: %s needs a value\n", flag.c_str()), 2;
     if (flag == "--threads")
       threads = std::atoi(argv[i + 1]);
     else if (flag == "--sample")
@@ -35,6 +43,10 @@ int main(int argc, char** argv) {
     const mc::CapabilityConfig cfg = mc::load_capability_config(options);
     const size_t all = cfg.grid.candidates().size();
     const std::string hash = mc::read_robot_model(urdf).content_hash;
+    if (key_only) {
+      std::printf("%s %s\n", cfg.options.key(hash, cfg.grid).c_str(), hash.c_str());
+      return 0;
+    }
     const mc::CapabilityMap map = mc::build_capability_map(model, sample > 0 ? "sample" : hash, cfg.options, cfg.grid,
                                                            threads, static_cast<size_t>(std::max(1, sample)));
     if (sample > 0) {
