@@ -224,7 +224,7 @@ target_compile_definitions(test_pcl_baseline PRIVATE MC_CONFIG_DIR="${MC_CONFIG_
 gtest_discover_tests(test_pcl_baseline DISCOVERY_MODE PRE_TEST)
 
 # Footstep planning (Sec. III)
-add_executable(test_steps steps/test_footstep_search.cpp steps/test_capability_map.cpp)
+add_executable(test_steps steps/test_footstep_search.cpp steps/test_capability_map.cpp steps/test_support_index.cpp)
 target_link_libraries(test_steps PRIVATE mc_steps GTest::gtest_main)
 target_compile_definitions(test_steps PRIVATE MC_CONFIG_DIR="${MC_CONFIG_DIR}")
 gtest_discover_tests(test_steps DISCOVERY_MODE PRE_TEST)

@@ -31,8 +31,9 @@ StepSet::StepSet(const std::vector<StepCandidate>& left_swing, double z_resoluti
     left_.push_back(col);
   }
   min_dz_ = left_.empty() ? 0 : left_[0].dz_min, max_dz_ = left_.empty() ? 0 : left_[0].dz_max;
+  for (StepColumn& c : left_) c.cos_dyaw = std::cos(c.dyaw), c.sin_dyaw = std::sin(c.dyaw);
   for (const StepColumn& c : left_) {
-    right_.push_back({c.dx, -c.dy, -c.dyaw, c.dz_min, c.dz_max});
+    right_.push_back({c.dx, -c.dy, -c.dyaw, c.dz_min, c.dz_max, c.cos_dyaw, -c.sin_dyaw});
     reach_ = std::max(reach_, std::hypot(c.dx, c.dy));
     min_dz_ = std::min(min_dz_, c.dz_min), max_dz_ = std::max(max_dz_, c.dz_max);
   }

@@ -49,6 +49,20 @@ SupportIndex::SupportIndex(const std::vector<StepSurface>& in, double max_tilt, 
       t.x0 = std::min(t.x0, p.x()), t.x1 = std::max(t.x1, p.x());
       t.y0 = std::min(t.y0, p.y()), t.y1 = std::max(t.y1, p.y());
     }
+    // A convex counter-clockwise polygon (treads, stones, box tops) is tested by its edges' half
+    // planes, a x + b y >= c; any other by the crossing number.
+    const size_t n = t.px.size();
+    t.convex = true;
+    for (size_t i = 0; i < n && t.convex; ++i) {
+      const size_t j = (i + 1) % n, k = (i + 2) % n;
+      t.convex = (t.px[j] - t.px[i]) * (t.py[k] - t.py[j]) - (t.py[j] - t.py[i]) * (t.px[k] - t.px[j]) >= 0;
+    }
+    if (t.convex)
+      for (size_t i = 0; i < n; ++i) {
+        const size_t j = (i + 1) % n;
+        const double a = t.py[i] - t.py[j], b = t.px[j] - t.px[i];
+        t.edges.push_back({a, b, a * t.px[i] + b * t.py[i]});
+      }
     x0 = std::min(x0, t.x0), x1 = std::max(x1, t.x1), y0 = std::min(y0, t.y0), y1 = std::max(y1, t.y1);
     surfaces_.push_back(std::move(t));
   }
@@ -172,6 +186,11 @@ double SupportIndex::height(int s, double x, double y) const {
 bool SupportIndex::inside(int s, double x, double y) const {
   const Surface& t = surfaces_[s];
   if (x < t.x0 || x > t.x1 || y < t.y0 || y > t.y1) return false;
+  if (t.convex) {
+    for (const Surface::Edge& e : t.edges)
+      if (e.a * x + e.b * y < e.c) return false;
+    return true;
+  }
   bool in = false;  // crossing number
   const size_t n = t.px.size();
   for (size_t i = 0, j = n - 1; i < n; j = i++) {
@@ -183,11 +202,16 @@ bool SupportIndex::inside(int s, double x, double y) const {
 
 bool SupportIndex::has_support(double x, double y, double yaw, double z_min, double z_max, const Footprint& foot,
                                Placement& out) const {
+  return has_support(x, y, std::cos(yaw), std::sin(yaw), z_min, z_max, foot, out);
+}
+
+bool SupportIndex::has_support(double x, double y, double cos_yaw, double sin_yaw, double z_min, double z_max,
+                               const Footprint& foot, Placement& out) const {
   if (surfaces_.empty()) return false;
   const int i = static_cast<int>(std::floor((x - gx0_) / cell_)), j = static_cast<int>(std::floor((y - gy0_) / cell_));
   if (i < 0 || j < 0 || i >= nx_ || j >= ny_) return false;
   const double a = 0.5 * foot.length + foot.margin, b = 0.5 * foot.width + foot.margin;
-  const Vec3 heading(std::cos(yaw), std::sin(yaw), 0);
+  const Vec3 heading(cos_yaw, sin_yaw, 0);
   int best = -1;
   double best_z = -std::numeric_limits<double>::infinity();
   Mat3 best_R;

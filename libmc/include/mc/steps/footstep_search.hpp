@@ -31,8 +31,11 @@ struct FootstepSearchParams {
   double max_tilt = 0.3;          // [rad] steepest surface stood on
   double prune_position = 0.025;  // [m] cells of the duplicate-stance test (the map's grid)
   double prune_yaw = 0.05;        // [rad]
-  int max_expansions = 20000;     // default budget of a request
-  double time_limit = 1.0;        // [s] default budget of a request
+  // Children made nodes per expansion, the cheapest first; the stance is queued again for the
+  // others (partial expansion: the same search, without thousands of nodes per stance). 0: all.
+  int children_per_expansion = 32;
+  int max_expansions = 20000;  // default budget of a request
+  double time_limit = 1.0;     // [s] default budget of a request
   std::string check() const;
 };
 

@@ -26,6 +26,7 @@ struct StepCandidate {
 struct StepColumn {
   double dx = 0, dy = 0, dyaw = 0;
   double dz_min = 0, dz_max = 0;
+  double cos_dyaw = 1, sin_dyaw = 0;  // of dyaw, for the search's per-column headings
 };
 
 class StepSet {

@@ -50,6 +50,9 @@ class SupportIndex {
   // holds the whole footprint, or when another surface lies above the sole within the headroom.
   bool has_support(double x, double y, double yaw, double z_min, double z_max, const Footprint& foot,
                    Placement& out) const;
+  // The same with the heading given as (cos yaw, sin yaw).
+  bool has_support(double x, double y, double cos_yaw, double sin_yaw, double z_min, double z_max,
+                   const Footprint& foot, Placement& out) const;
   // Why no sequence of steps can lead from the start soles to the goal stance, or "" when one may:
   // surfaces are linked when their polygons come within `reach` of each other horizontally and
   // their heights differ by a step's [dz_min, dz_max] somewhere (a superset of what the search
@@ -68,6 +71,11 @@ class SupportIndex {
     std::vector<double> px, py;  // the polygon, horizontal
     double x0, x1, y0, y1;       // bounding box
     double z0, z1;               // height range of the polygon
+    bool convex = false;         // counter-clockwise and convex: tested by `edges`
+    struct Edge {
+      double a, b, c;  // inside: a x + b y >= c
+    };
+    std::vector<Edge> edges;
   };
   std::vector<Surface> surfaces_;
   std::vector<std::string> ignored_;
