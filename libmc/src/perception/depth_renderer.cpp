@@ -16,6 +16,21 @@ void DepthView::resize(int w, int h) {
 
 namespace {
 
+// The view's images at the camera's size, their contents left as they are (render() writes
+// every pixel): no clearing pass over 3.7 MB per frame.
+void size_view(DepthView& view, int w, int h) {
+  const size_t n = static_cast<size_t>(w) * h;
+  view.width = w;
+  view.height = h;
+  view.depth.resize(n);
+  view.label.resize(n);
+  view.cos_incidence.resize(n);
+}
+
+}  // namespace
+
+namespace {
+
 // Sutherland-Hodgman against the plane z = near (keeps z >= near).
 void clip_near(const std::vector<Vec3>& in, double near, std::vector<Vec3>& out) {
   out.clear();
@@ -164,14 +179,19 @@ void DepthRenderer::render(const PinholeCamera& cam, const Pose& world_T_optical
     }
   }
 
-  view.resize(cam.width, cam.height);
+  size_view(view, cam.width, cam.height);
   const float ifx = static_cast<float>(1.0 / cam.fx), ify = static_cast<float>(1.0 / cam.fy);
   for (int v = 0; v < cam.height; ++v) {
     const float ry = (v - static_cast<float>(cam.cy)) * ify;
     for (int u = 0; u < cam.width; ++u) {
       const size_t i = static_cast<size_t>(v) * cam.width + u;
       const int f = facet_of_pixel_[i];
-      if (f < 0) continue;
+      if (f < 0) {
+        view.depth[i] = 0.0f;
+        view.label[i] = SurfaceLabel::kNoSurface;
+        view.cos_incidence[i] = 0.0f;
+        continue;
+      }
       const float rx = (u - static_cast<float>(cam.cx)) * ifx;
       const Facet& fa = facets_[f];
       view.depth[i] = 1.0f / inv_z_[i];

@@ -74,7 +74,7 @@ double DepthSensorModel::axial_sigma(double z, double incidence) const {
 void DepthSensorModel::apply(const PinholeCamera& cam, const DepthView& truth, uint64_t frame, double depth_unit,
                              std::vector<uint16_t>& measured) const {
   const int w = truth.width, h = truth.height;
-  measured.assign(static_cast<size_t>(w) * h, 0);
+  measured.resize(static_cast<size_t>(w) * h);  // every pixel is written below
   const auto& gauss = normal_table();
   const float cos_max = static_cast<float>(std::cos(max_incidence));
 
@@ -114,6 +114,7 @@ void DepthSensorModel::apply(const PinholeCamera& cam, const DepthView& truth, u
   for (int v = 0; v < h; ++v) {
     for (int u = 0; u < w; ++u) {
       const size_t i = static_cast<size_t>(v) * w + u;
+      measured[i] = 0;  // no return, unless one is made below
       const float z = zt[i];
       if (z <= 0) continue;
       const float c = truth.cos_incidence[i];
