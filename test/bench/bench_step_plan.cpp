@@ -11,6 +11,7 @@
 // Usage: bench_step_plan URDF CAPABILITY_YAML CAPABILITY_MAP
 #include <algorithm>
 #include <chrono>
+#include <cmath>
 #include <cstdio>
 #include <fstream>
 #include <string>
@@ -77,8 +78,28 @@ int main(int argc, char** argv) {
     std::printf("step set: %zu candidates in %zu columns, reach %.3f m\n", search.steps().candidates(),
                 search.steps().columns(mc::Foot::kLeft).size(), search.steps().reach());
 
+    // Every step of a plan is a step of the map: (dx, dy, dyaw) a column of the step set relative
+    // to the stance sole, dz within its heights (a tilted sole's yaw is its heading projected onto
+    // the surface: within 0.05 rad). A plan that is not measures nothing.
+    const std::vector<mc::StepColumn>& columns = search.steps().columns(mc::Foot::kLeft);
+    const double half = 0.5 * cfg.grid.resolution + 1e-9;
+    auto invalid_steps = [&](const mc::TerrainCase& t, const mc::FootstepPlan& plan) {
+      mc::Pose feet[2] = {t.start_left, t.start_right};
+      int bad = 0;
+      for (const mc::FootPlacement& f : plan.steps) {
+        const mc::StepCandidate s = mc::relative_step(feet[static_cast<int>(mc::other(f.foot))], f.sole, f.foot);
+        bool found = false;
+        for (const mc::StepColumn& c : columns)
+          found |= std::fabs(c.dx - s.dx) < 1e-6 && std::fabs(c.dy - s.dy) < 1e-6 &&
+                   std::fabs(c.dyaw - s.dyaw) < 0.05 && s.dz >= c.dz_min - half && s.dz <= c.dz_max + half;
+        bad += !found;
+        feet[static_cast<int>(f.foot)] = f.sole;
+      }
+      return bad;
+    };
+
     // Medians per family and the success over every family.
-    int ok = 0, total = 0;
+    int ok = 0, total = 0, invalid = 0;
     bool trivial = false;
     for (const std::string& family : mc::terrain_families()) {
       std::vector<double> ms, steps;
@@ -92,6 +113,7 @@ int main(int argc, char** argv) {
         if (plan.status == mc::FootstepStatus::kOk) {
           ++ok;
           steps.push_back(static_cast<double>(plan.steps.size()));
+          invalid += invalid_steps(t, plan);
         } else {
           std::printf("FAILED %s seed %llu (%s): %s: %s\n", family.c_str(), static_cast<unsigned long long>(seed),
                       t.description.c_str(), mc::to_string(plan.status), plan.message.c_str());
@@ -103,6 +125,10 @@ int main(int argc, char** argv) {
         return 1;
       }
       std::printf("BENCH step_plan_%s_median %.2f ms\n", family.c_str(), median(ms));
+    }
+    if (invalid > 0) {
+      std::fprintf(stderr, "bench_step_plan: %d planned steps are not steps of the capability map\n", invalid);
+      return 1;
     }
     if (trivial) {
       std::fprintf(stderr, "bench_step_plan: a case starts within 1 m of its goal: a trivial problem\n");
