@@ -68,6 +68,7 @@ std::vector<Frame> render_frames(const std::string& cfg, const mc::PinholeCamera
                             {Vec3(0.15, 0.05, 0), 0.35, 0.0}, {Vec3(-0.05, 0, 0), 0.1, -0.15}};
   mc::DepthRenderer renderer;
   mc::DepthView view;
+  std::vector<uint16_t> mm;
   std::vector<Frame> frames;
   uint64_t n = 0;
   for (const char* scene : {"stairs_paper", "stairs_building", "stepping_stones"}) {
@@ -78,10 +79,16 @@ std::vector<Frame> render_frames(const std::string& cfg, const mc::PinholeCamera
         Frame f;
         f.name = std::string(scene) + " frame " + std::to_string(n);
         f.up = ps.camera_pose.R.transpose() * Vec3::UnitZ();
+        // Into one buffer, as camera_sim renders (a fresh image would time its page faults too).
         const auto t0 = Clock::now();
         renderer.render(cam, ps.camera_pose, ps.primitives, view);
-        sensor.apply(cam, view, n++, 0.001, f.mm);
+        const double render_ms = ms_since(t0);
+        sensor.apply(cam, view, n++, 0.001, mm);
         sim_ms.push_back(ms_since(t0));
+        if (std::getenv("MC_BENCH_VERBOSE"))
+          std::fprintf(stderr, "camera_sim: render %.3f ms, sensor model %.3f ms\n", render_ms,
+                       sim_ms.back() - render_ms);
+        f.mm = mm;
         frames.push_back(std::move(f));
       }
     }
