@@ -84,7 +84,10 @@ def main():
     programs = []
     if a.record:
         logfile = os.path.join(a.logs, "mc-%Y%m%d-%H%M%S.lcmlog")
-        programs.append(("lcm_logger", f"lcm-logger --quiet --strftime --lcm-url={shlex.quote(a.lcm_url)} {logfile}",
+        # lcm-logger under watch: its failure (a full disk) is an ERROR on MC_STATUS (mc status)
+        recorder = find_executable(a.build, "mc_recorder", a.profile)
+        programs.append(("lcm_logger", " ".join(shlex.quote(x) for x in
+                                                [recorder, "--name", "lcm_logger", "--lcm-url", a.lcm_url, logfile]),
                          {}, True))
     names = set()
     for i, s in enumerate(services):

@@ -12,3 +12,6 @@ target_link_libraries(mc_calibrate_depth PRIVATE mc_convert mc_perception)
 
 add_executable(mc_capability_map mc_capability_map.cpp)
 target_link_libraries(mc_capability_map PRIVATE mc_steps mc_model_file mc_capability_config)
+
+add_executable(mc_recorder mc_recorder.cpp)
+target_link_libraries(mc_recorder PRIVATE mc_runtime)

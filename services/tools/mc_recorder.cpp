@@ -1,0 +1,178 @@
+// mc_recorder [--lcm-url URL] [--name NAME] [--channels REGEX] [--min-free-mb N] FILE:
+// lcm-logger under watch. It records the bus into FILE (strftime patterns allowed) and says on
+// MC_STATUS, once a second, how much it has recorded and how much room is left; when lcm-logger
+// stops (a full disk, a path it cannot write) the status turns ERROR with lcm-logger's own last
+// words, so that a recording that ended is never silent. SIGINT or SIGTERM stop both.
+#include <fcntl.h>
+#include <signal.h>
+#include <spawn.h>
+#include <sys/stat.h>
+#include <sys/statvfs.h>
+#include <sys/wait.h>
+#include <unistd.h>
+
+#include <cerrno>
+#include <cstdio>
+#include <cstdlib>
+#include <cstring>
+#include <ctime>
+#include <string>
+#include <vector>
+
+#include "mc/runtime/service.hpp"
+
+extern char** environ;
+
+namespace {
+
+struct Args {
+  mc::rt::ServiceOptions service;
+  std::string file, channels;
+  double min_free_mb = 64;
+};
+
+Args parse(int argc, char** argv) {
+  Args a;
+  a.service.name = "lcm_logger";
+  for (int i = 1; i < argc; ++i) {
+    const std::string arg = argv[i];
+    auto value = [&]() -> std::string {
+      if (i + 1 >= argc) throw std::invalid_argument(arg + " needs a value");
+      return argv[++i];
+    };
+    if (arg == "--lcm-url")
+      a.service.lcm_url = value();
+    else if (arg == "--name")
+      a.service.name = value();
+    else if (arg == "--channels")
+      a.channels = value();
+    else if (arg == "--min-free-mb")
+      a.min_free_mb = std::stod(value());
+    else if (!arg.empty() && arg[0] == '-')
+      throw std::invalid_argument("unknown option " + arg);
+    else if (a.file.empty())
+      a.file = arg;
+    else
+      throw std::invalid_argument("one FILE only");
+  }
+  if (a.file.empty()) throw std::invalid_argument("which FILE?");
+  if (!(a.min_free_mb >= 0)) throw std::invalid_argument("--min-free-mb must be >= 0");
+  // The name now, as lcm-logger --strftime would: the file this process watches.
+  char buf[4096];
+  const std::time_t now = std::time(nullptr);
+  std::tm local{};
+  localtime_r(&now, &local);
+  if (std::strftime(buf, sizeof buf, a.file.c_str(), &local) == 0) throw std::invalid_argument("FILE is too long");
+  a.file = buf;
+  return a;
+}
+
+std::string directory_of(const std::string& file) {
+  const size_t slash = file.rfind('/');
+  return slash == std::string::npos ? "." : slash == 0 ? "/" : file.substr(0, slash);
+}
+
+double megabytes(double bytes) {
+  return bytes / (1024.0 * 1024.0);
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  Args a;
+  try {
+    a = parse(argc, argv);
+  } catch (const std::exception& e) {
+    std::fprintf(stderr,
+                 "mc_recorder: %s\nusage: mc_recorder [--lcm-url URL] [--name NAME] [--channels REGEX] "
+                 "[--min-free-mb N] FILE\n",
+                 e.what());
+    return 2;
+  }
+  try {
+    mc::rt::Service svc(a.service, mc::rt::Config(mc::rt::ConfigSchema{}));
+    // lcm-logger with its stdout and stderr into a pipe: its last line says why it stopped.
+    int out[2];
+    if (pipe(out) != 0) throw std::runtime_error("pipe failed");
+    fcntl(out[0], F_SETFL, O_NONBLOCK);
+    posix_spawn_file_actions_t io;
+    posix_spawn_file_actions_init(&io);
+    posix_spawn_file_actions_adddup2(&io, out[1], 1);
+    posix_spawn_file_actions_adddup2(&io, out[1], 2);
+    posix_spawn_file_actions_addclose(&io, out[0]);
+    std::vector<std::string> args = {"lcm-logger", "--quiet"};
+    if (!a.service.lcm_url.empty()) args.push_back("--lcm-url=" + a.service.lcm_url);
+    if (!a.channels.empty()) args.insert(args.end(), {"-c", a.channels});
+    args.push_back(a.file);
+    std::vector<char*> cargs;
+    for (auto& s : args) cargs.push_back(s.data());
+    cargs.push_back(nullptr);
+    pid_t logger = -1;
+    const int spawned = posix_spawnp(&logger, "lcm-logger", &io, nullptr, cargs.data(), environ);
+    posix_spawn_file_actions_destroy(&io);
+    close(out[1]);
+    if (spawned != 0) throw std::runtime_error("cannot start lcm-logger: " + std::string(std::strerror(spawned)));
+
+    std::string said, last_line;  // lcm-logger's output, and its last non-empty line
+    bool stopped = false;
+    auto read_output = [&] {
+      char buf[512];
+      for (ssize_t n; (n = read(out[0], buf, sizeof buf)) > 0;) said.append(buf, static_cast<size_t>(n));
+      size_t end = said.find_last_not_of("\n ");
+      if (end == std::string::npos) return;
+      const size_t start = said.rfind('\n', end);
+      last_line = said.substr(start == std::string::npos ? 0 : start + 1,
+                              end - (start == std::string::npos ? 0 : start + 1) + 1);
+      if (said.size() > 8192) said.erase(0, said.size() - 4096);
+    };
+    auto check = [&] {
+      read_output();
+      struct stat st {};
+      const double size = ::stat(a.file.c_str(), &st) == 0 ? static_cast<double>(st.st_size) : 0.0;
+      struct statvfs fs {};
+      const bool have_fs = statvfs(directory_of(a.file).c_str(), &fs) == 0;
+      const double free_bytes = have_fs ? static_cast<double>(fs.f_bavail) * static_cast<double>(fs.f_frsize) : 0.0;
+      char line[1024];
+      if (!stopped) {
+        int status = 0;
+        if (waitpid(logger, &status, WNOHANG) == logger) {
+          stopped = true;
+          read_output();
+          std::snprintf(line, sizeof line, "lcm-logger stopped (%s %d): %s; %s holds %.1f MB, %.1f MB free",
+                        WIFEXITED(status) ? "exit" : "signal",
+                        WIFEXITED(status) ? WEXITSTATUS(status) : WTERMSIG(status),
+                        last_line.empty() ? "it said nothing" : last_line.c_str(), a.file.c_str(), megabytes(size),
+                        megabytes(free_bytes));
+          return svc.set_state(mc::rt::Service::State::kError, line);
+        }
+      }
+      if (stopped) return;
+      if (have_fs && megabytes(free_bytes) < a.min_free_mb) {
+        std::snprintf(line, sizeof line,
+                      "recording %s: %.1f MB, only %.1f MB free on its disk (--min-free-mb %.0f): it stops when full",
+                      a.file.c_str(), megabytes(size), megabytes(free_bytes), a.min_free_mb);
+        return svc.set_state(mc::rt::Service::State::kDegraded, line);
+      }
+      std::snprintf(line, sizeof line, "recording %s: %.1f MB, %.0f MB free", a.file.c_str(), megabytes(size),
+                    megabytes(free_bytes));
+      svc.set_state(mc::rt::Service::State::kOk, line);
+    };
+    svc.every(1.0, check);
+    svc.every(0.1, [&] {  // an exit is reported within 0.1 s, not at the next heartbeat
+      siginfo_t info{};
+      if (!stopped && waitid(P_PID, static_cast<id_t>(logger), &info, WEXITED | WNOHANG | WNOWAIT) == 0 &&
+          info.si_pid == logger)
+        check();
+    });
+    const int rc = svc.run();
+    if (!stopped) {  // SIGINT: lcm-logger closes its file
+      kill(logger, SIGINT);
+      waitpid(logger, nullptr, 0);
+    }
+    close(out[0]);
+    return rc;
+  } catch (const std::exception& e) {
+    std::fprintf(stderr, "mc_recorder: %s\n", e.what());
+    return 1;
+  }
+}

@@ -1,0 +1,62 @@
+#!/usr/bin/env bash
+# mc_recorder: lcm-logger under watch. A recording says on MC_STATUS what it holds; a log it
+# wrote replays; when the disk fills, lcm-logger's own reason is on MC_STATUS as ERROR within a
+# second; a path it cannot write is an ERROR too. (As root: a 1 MB tmpfs is the full disk.)
+source "$(dirname "$0")/lib.sh"
+[ "$(id -u)" = 0 ] || fail "needs root to mount a small tmpfs"
+URL="udpm://239.255.76.67:7809?ttl=0"
+RECORDER="$MC_BUILD_DIR/services/tools/mc_recorder"
+status() { LCM_DEFAULT_URL=$URL "$MC_BUILD_DIR/services/tools/mc_tool" status --timeout 1.5 2>/dev/null | grep "^$1 " || true; }
+
+# A healthy recording: OK with its size; its file replays the images sent.
+"$RECORDER" --lcm-url "$URL" --name rec_ok --channels CAMERA_DEPTH "$TMP/ok-%Y.lcmlog" >"$TMP/ok.out" 2>&1 &
+ok=$!
+PIDS+=($ok)
+wait_for_line "$TMP/ok.out" "running on"
+sleep 0.5
+"$LCM_PEER" send-depth "$URL" 20 30 >/dev/null
+line=$(status rec_ok)
+echo "$line" | grep -q " ok .*recording $TMP/ok-$(date +%Y).lcmlog: [0-9.]* MB" || fail "no OK recording status: $line"
+kill -INT $ok
+wait $ok || fail "mc_recorder exited non-zero on SIGINT: $(cat "$TMP/ok.out")"
+events=$(python3 - "$TMP/ok-$(date +%Y).lcmlog" <<'PY'
+import struct, sys
+n = 0
+with open(sys.argv[1], "rb") as f:
+    while True:
+        head = f.read(28)
+        if len(head) < 28:
+            break
+        sync, _, _, channel_len, data_len = struct.unpack(">IqqII", head)
+        assert sync == 0xEDA1DA01, "not an LCM log"
+        f.seek(channel_len + data_len, 1)
+        n += 1
+print(n)
+PY
+)
+[ "$events" -ge 18 ] || fail "the log holds $events of the 20 images sent"
+pass "recorded $events of 20 images with an OK status"
+
+# A full disk: ERROR with lcm-logger's reason, and the size recorded.
+mnt="$TMP/tiny"
+mkdir -p "$mnt"
+mount -t tmpfs -o size=1m tmpfs "$mnt" || fail "cannot mount a tmpfs"
+trap 'umount "$mnt" 2>/dev/null || true; cleanup' EXIT
+"$RECORDER" --lcm-url "$URL" --name rec_full "$mnt/full.lcmlog" >"$TMP/full.out" 2>&1 &
+PIDS+=($!)
+wait_for_line "$TMP/full.out" "running on"
+sleep 0.5
+line=$(status rec_full)
+echo "$line" | grep -q " degraded .*only [0-9.]* MB free" || fail "a 1 MB disk is not reported as nearly full: $line"
+"$LCM_PEER" send-depth "$URL" 10 30 >/dev/null
+wait_for_line "$TMP/full.out" "No space left on device" 2
+line=$(status rec_full)
+echo "$line" | grep -q " error .*lcm-logger stopped (exit 1): .*No space left on device; .* holds 1.0 MB" ||
+  fail "a full disk is not an ERROR on MC_STATUS: $line"
+pass "a full disk: $line"
+
+# A path it cannot write.
+"$RECORDER" --lcm-url "$URL" --name rec_bad "/proc/no/such/dir/x.lcmlog" >"$TMP/bad.out" 2>&1 &
+PIDS+=($!)
+wait_for_line "$TMP/bad.out" "lcm-logger stopped" 3
+pass "an unwritable path: $(grep 'lcm-logger stopped' "$TMP/bad.out")"
