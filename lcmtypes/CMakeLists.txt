@@ -53,3 +53,14 @@ if(Java_FOUND AND LCM_JAR)
 else()
   message(STATUS "Java or lcm.jar not found: no types jar for lcm-spy")
 endif()
+
+# Python types of the same (lcm-gen -p: pure-Python decoding), for scripts/mc echo.
+set(py_dir ${CMAKE_CURRENT_BINARY_DIR}/python)
+add_custom_command(
+  OUTPUT ${py_dir}/mc/__init__.py
+  COMMAND ${CMAKE_COMMAND} -E rm -rf ${py_dir}
+  COMMAND ${LCM_GEN} -p --ppath ${py_dir} ${MC_LCM_FILES}
+  DEPENDS ${MC_LCM_FILES}
+  COMMENT "lcm-gen -p: Python types for scripts/mc echo"
+  VERBATIM)
+add_custom_target(mc_lcmtypes_python ALL DEPENDS ${py_dir}/mc/__init__.py)
