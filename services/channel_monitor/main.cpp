@@ -1,6 +1,7 @@
 // channel_monitor: listens to every channel of the pipeline with its type, checks each
 // message as any service would, and reports rates and rejected messages on MC_STATUS.
 // Joint names in EST_ROBOT_STATE and ROBOT_COMMAND are checked against ROBOT_MODEL's URDF.
+#include <cstdio>
 #include <map>
 #include <regex>
 #include <set>
@@ -71,9 +72,13 @@ int main(int argc, char** argv) {
         int64_t rejected_before = 0;
         svc.every(period, [&] {
           std::ostringstream s;
-          s.precision(3);
           for (auto& [channel, n] : counts) {
-            if (n) s << channel << " " << n / period << " Hz; ";
+            if (n) {  // "1000 Hz", "30.0 Hz", "0.50 Hz": never 1e+03
+              const double hz = n / period;
+              char rate[32];
+              std::snprintf(rate, sizeof rate, hz >= 100 ? "%.0f" : hz >= 10 ? "%.1f" : "%.2f", hz);
+              s << channel << " " << rate << " Hz; ";
+            }
             n = 0;
           }
           const int64_t rejected = svc.counters().rejected - rejected_before;

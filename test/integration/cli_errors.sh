@@ -9,7 +9,22 @@ rc=$?
 set -e
 [ "$rc" = 2 ] || fail "unknown subcommand exited $rc, not 2"
 grep -q "usage: scripts/mc" "$TMP/err.txt" || fail "no usage on unknown subcommand"
-pass "mc help and unknown subcommand"
+[ "$(head -1 "$TMP/err.txt")" = "mc: error: unknown command 'frobnicate'" ] || fail "$(head -1 "$TMP/err.txt")"
+touch "$TMP/empty.lcmlog"
+for speed in abc 0 -1 1e; do
+  set +e
+  out=$("$MC" replay "$TMP/empty.lcmlog" --speed "$speed" 2>&1)
+  rc=$?
+  set -e
+  [ "$rc" = 1 ] && echo "$out" | grep -q "needs a positive number (1 = real time), not '$speed'" ||
+    fail "replay --speed $speed: $rc $out"
+done
+set +e
+out=$(MC_STATE_DIR="$TMP/state" "$MC" logs nosuch 2>&1)
+set -e
+echo "$out" | grep -q "no log for 'nosuch' in $TMP/state/logs; services with a log: none (scripts/mc up first)" ||
+  fail "mc logs nosuch: $out"
+pass "mc help, an unknown command named, a bad --speed, an unknown service's log"
 
 export LCM_DEFAULT_URL="udpm://239.255.76.67:7737?ttl=0"
 expect_error() {  # expect_error TEXT ARGS...: model_publisher exits 1 and says TEXT

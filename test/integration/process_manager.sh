@@ -15,8 +15,14 @@ if "$MC" up test 2>/dev/null; then fail "a second mc up must be refused"; fi
 "$MC" up nosuchprofile 2>"$TMP/err.txt" && fail "an unknown profile was accepted"
 grep -q "no profile 'nosuchprofile'; profiles: .*test" "$TMP/err.txt" || fail "unclear profile error: $(cat "$TMP/err.txt")"
 
+"$MC" restart nosuch 2>"$TMP/err.txt" && fail "restarting an unknown service was accepted"
+# said once, naming the services there are
+[ "$(grep -c . "$TMP/err.txt")" = 1 ] && grep -q "no service 'nosuch'; services: .*model_publisher" "$TMP/err.txt" ||
+  fail "unclear restart error: $(cat "$TMP/err.txt")"
+
 MC_STATUS_WAIT=2.5 "$MC" status >"$TMP/status.txt"
 grep -q -E "^model_publisher +ok" "$TMP/status.txt" || fail "no model_publisher heartbeat: $(cat "$TMP/status.txt")"
+grep -q -E "^lcm_logger +ok .*recording .*lcmlog" "$TMP/status.txt" || fail "no recording heartbeat: $(cat "$TMP/status.txt")"
 grep -q -E "^channel_monitor +ok" "$TMP/status.txt" || fail "no channel_monitor heartbeat: $(cat "$TMP/status.txt")"
 pass "mc up and mc status"
 
