@@ -1,6 +1,8 @@
 # Debian 12 image with every dependency installed and the project built.
 #   docker build -f docker/Dockerfile -t multicontact .
 #   docker run --rm --cap-add NET_ADMIN multicontact scripts/mc test
+#   docker run --rm --cap-add NET_ADMIN -v "$PWD/out:/src/out" multicontact   # the demo's report in ./out
+# .dockerignore keeps the host's build/, logs/, out/ and .mc/ out of the image.
 # NET_ADMIN lets `scripts/mc setup` add the loopback multicast route LCM needs at run time;
 # the receive-buffer sysctls (net.core.rmem_*) must be raised on the host.
 FROM debian:12
