@@ -44,6 +44,9 @@ expect_error "unknown key 'urfd' (did you mean 'urdf'?)" --config "$TMP/typo.yam
 printf 'rate: often\n' >"$TMP/type.yaml"
 expect_error "key 'rate': expected a number, got 'often'" --config "$TMP/type.yaml"
 expect_error "cannot open the config file" --config "$TMP/none.yaml"
+[ "$(grep -c "cannot open the config file" "$TMP/out.txt")" = 1 ] || fail "a config error said more than once: $(cat "$TMP/out.txt")"
+grep -q -E "^[0-9]{2}:[0-9]{2}:[0-9]{2}\.[0-9]{3} \[model_publisher\] ERROR " "$TMP/out.txt" ||
+  fail "a log line without its time: $(cat "$TMP/out.txt")"
 expect_error "config key 'urdf' is not set"
 set +e
 "$MODEL_PUBLISHER" --frobnicate >/dev/null 2>&1

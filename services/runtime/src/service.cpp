@@ -276,12 +276,13 @@ int run_service(const ServiceInfo& info, const ConfigSchema& schema, int argc, c
   try {
     config = options.config_file.empty() ? Config(schema) : load_config(schema, options.config_file);
   } catch (const ConfigError& e) {
-    log.error(e.what());
-    // Tell the pipeline too, so `mc status` shows why the service is not running.
+    // Said once, on stderr and on MC_STATUS (so that `mc status` shows why the service is not
+    // running): set_state logs what it reports.
     try {
       Service reporter(options, Config(schema));
       reporter.set_state(Service::State::kError, e.what());
     } catch (const std::exception&) {
+      log.error(e.what());
     }
     return 1;
   }
