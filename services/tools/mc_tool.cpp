@@ -24,13 +24,20 @@
 
 namespace {
 
-int usage() {
-  std::fprintf(stderr,
-               "usage: mc_tool status [--timeout SECONDS] [--lcm-url URL]\n"
-               "       mc_tool logdump FILE\n"
-               "       mc_tool reset [--lcm-url URL]\n"
-               "       mc_tool plan [--seed N] [--timeout SECONDS] [--lcm-url URL]\n");
-  return 2;
+// The usage with what each command does: on stdout for --help (exit 0), on stderr otherwise.
+int usage(FILE* to = stderr) {
+  std::fprintf(to,
+               "usage: mc_tool COMMAND [ARGS]: small LCM helpers behind scripts/mc\n"
+               "  status [--timeout SECONDS] [--lcm-url URL]\n"
+               "      the latest MC_STATUS heartbeat of each service, a line each\n"
+               "  logdump FILE\n"
+               "      one line per event of an LCM log: channel, bytes, FNV-1a of the payload\n"
+               "      (decoded messages: scripts/mc echo CHANNEL FILE)\n"
+               "  reset [--lcm-url URL]\n"
+               "      the simulator back to its scene's initial state\n"
+               "  plan [--seed N] [--timeout SECONDS] [--lcm-url URL]\n"
+               "      asks contact_planner for the scene's task and prints the answer (exit 0: a plan)\n");
+  return to == stderr ? 2 : 0;
 }
 
 const char* state_name(int8_t s) {
@@ -212,6 +219,7 @@ int plan(int argc, char** argv) {
 int main(int argc, char** argv) {
   if (argc < 2) return usage();
   const std::string cmd = argv[1];
+  if (cmd == "--help" || cmd == "-h" || cmd == "help") return usage(stdout);
   if (cmd == "status") return status(argc, argv);
   if (cmd == "logdump" && argc == 3) return logdump(argv[2]);
   if (cmd == "plan") return plan(argc, argv);

@@ -24,7 +24,9 @@ out=$(MC_STATE_DIR="$TMP/state" "$MC" logs nosuch 2>&1)
 set -e
 echo "$out" | grep -q "no log for 'nosuch' in $TMP/state/logs; services with a log: none (scripts/mc up first)" ||
   fail "mc logs nosuch: $out"
-pass "mc help, an unknown command named, a bad --speed, an unknown service's log"
+"$MC_TOOL" --help | grep -q "logdump FILE" || fail "mc_tool --help does not describe its commands"
+"$MC_TOOL" frobnicate 2>/dev/null && fail "mc_tool accepted an unknown command"
+pass "mc help, an unknown command named, a bad --speed, an unknown service's log, mc_tool --help"
 
 export LCM_DEFAULT_URL="udpm://239.255.76.67:7737?ttl=0"
 expect_error() {  # expect_error TEXT ARGS...: model_publisher exits 1 and says TEXT
