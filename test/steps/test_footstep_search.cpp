@@ -9,6 +9,7 @@
 
 #include "mc/steps/footstep_search.hpp"
 #include "mc/steps/terrain_family.hpp"
+#include "winding_number.hpp"
 
 namespace mc {
 namespace {
@@ -46,17 +47,7 @@ Pose sole(double x, double y, double z = 0, double yaw = 0) {
   return p;
 }
 
-// Winding number of a horizontal point about a polygon (independent of the index's crossing test).
-bool inside_polygon(const std::vector<Vec3>& poly, double x, double y) {
-  double angle = 0;
-  for (size_t i = 0; i < poly.size(); ++i) {
-    const Vec3& a = poly[i];
-    const Vec3& b = poly[(i + 1) % poly.size()];
-    angle += std::atan2((a.x() - x) * (b.y() - y) - (a.y() - y) * (b.x() - x),
-                        (a.x() - x) * (b.x() - x) + (a.y() - y) * (b.y() - y));
-  }
-  return std::fabs(angle) > kPi;
-}
+using test::winding_inside;
 
 void validate(const FootstepPlan& plan, const std::vector<StepSurface>& surfaces, const Pose& left, const Pose& right,
               const FootstepGoal& goal, const FootstepSearchParams& p) {
@@ -99,7 +90,7 @@ void validate(const FootstepPlan& plan, const std::vector<StepSurface>& surfaces
     const double a = 0.5 * p.foot.length + p.foot.margin - 1e-9, b = 0.5 * p.foot.width + p.foot.margin - 1e-9;
     for (int q = 0; q < 4; ++q) {
       const Vec3 corner = f.sole * Vec3((q & 1) ? a : -a, (q & 2) ? b : -b, 0);
-      EXPECT_TRUE(inside_polygon(on->polygon, corner.x(), corner.y())) << where << " corner " << q;
+      EXPECT_TRUE(winding_inside(on->polygon, corner.x(), corner.y())) << where << " corner " << q;
     }
     feet[static_cast<int>(f.foot)] = f.sole;
     last = f.foot;
@@ -109,7 +100,7 @@ void validate(const FootstepPlan& plan, const std::vector<StepSurface>& surfaces
   // No sole under another surface (inside a step).
   for (const FootPlacement& f : plan.steps)
     for (const StepSurface& sf : surfaces)
-      if (sf.id != f.surface_id && inside_polygon(sf.polygon, f.sole.p.x(), f.sole.p.y())) {
+      if (sf.id != f.surface_id && winding_inside(sf.polygon, f.sole.p.x(), f.sole.p.y())) {
         EXPECT_GE(sf.normal.dot(f.sole.p - sf.centroid), -1e-6) << "a sole under surface " << sf.id;
       }
 }

@@ -8,6 +8,7 @@
 #include <random>
 
 #include "mc/steps/support_index.hpp"
+#include "winding_number.hpp"
 
 namespace mc {
 namespace {
@@ -24,16 +25,7 @@ StepSurface polygon(int64_t id, std::vector<Vec3> points) {
   return s;
 }
 
-bool winding_inside(const std::vector<Vec3>& poly, double x, double y) {
-  double angle = 0;
-  for (size_t i = 0; i < poly.size(); ++i) {
-    const Vec3& a = poly[i];
-    const Vec3& b = poly[(i + 1) % poly.size()];
-    angle += std::atan2((a.x() - x) * (b.y() - y) - (a.y() - y) * (b.x() - x),
-                        (a.x() - x) * (b.x() - x) + (a.y() - y) * (b.y() - y));
-  }
-  return std::fabs(angle) > kPi;
-}
+using test::winding_inside;
 
 // Random soles over the surface's box: has_support() says yes exactly when all four corners are
 // inside by the winding number (soles within 1e-9 m of an edge left out: either answer is right).
