@@ -183,7 +183,10 @@ target_compile_definitions(test_whole_body_ctrl_udp PRIVATE MC_CONFIG_DIR="${MC_
   MC_WHOLE_BODY_CTRL="$<TARGET_FILE:whole_body_ctrl>" MC_MODEL_PUBLISHER="$<TARGET_FILE:model_publisher>"
   MC_BULLET_SIM="$<TARGET_FILE:bullet_sim>")
 add_dependencies(test_whole_body_ctrl_udp whole_body_ctrl model_publisher bullet_sim)
-gtest_discover_tests(test_whole_body_ctrl_udp DISCOVERY_MODE PRE_TEST TEST_PREFIX udp. PROPERTIES TIMEOUT 300)
+gtest_discover_tests(test_whole_body_ctrl_udp DISCOVERY_MODE PRE_TEST TEST_PREFIX udp. TEST_FILTER "*-*Loaded*"
+  PROPERTIES TIMEOUT 300)
+gtest_discover_tests(test_whole_body_ctrl_udp DISCOVERY_MODE PRE_TEST TEST_PREFIX udp. TEST_FILTER "*Loaded*"
+  PROPERTIES TIMEOUT 300 RUN_SERIAL TRUE)
 
 add_executable(test_stairs_climb_udp integration/test_stairs_climb_udp.cpp)
 target_link_libraries(test_stairs_climb_udp PRIVATE mc_convert GTest::gtest_main)
