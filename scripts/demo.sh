@@ -13,8 +13,23 @@ LOGS=${MC_LOG_DIR:-$ROOT/logs}
 OUT="$ROOT/out/demo"
 mkdir -p "$OUT" "$LOGS"
 
+# --lockstep: the simulator steps once per controller command, as fast as the machine allows (for
+# a machine too slow for real time; bullet_sim says so on MC_STATUS)
+profile=demo
+case "${1:-}" in
+  --lockstep)
+    STATE=${MC_STATE_DIR:-$ROOT/.mc}
+    mkdir -p "$STATE"
+    sed "s|^mode: .*|mode: lockstep|; s|\.\./|$ROOT/config/|g" "$ROOT/config/services/bullet_sim.yaml" >"$STATE/bullet_sim_lockstep.yaml"
+    sed "s|config/services/bullet_sim.yaml|$STATE/bullet_sim_lockstep.yaml|" "$ROOT/config/launch/demo.yaml" >"$STATE/demo_lockstep.yaml"
+    profile="$STATE/demo_lockstep.yaml"
+    echo "mc: the demo in lockstep: the simulation steps with the controller, not with the wall clock" ;;
+  "") ;;
+  *) echo "mc: error: demo: unknown option $1 (--lockstep)" >&2; exit 2 ;;
+esac
+
 before=$(ls "$LOGS"/*.lcmlog 2>/dev/null || true)
-"$MC" up demo --record
+"$MC" up "$profile" --record
 trap '"$MC" down >/dev/null 2>&1 || true' EXIT
 sleep 2
 # the simulation ran before the controller was up: start the robot again from the scene, balanced
@@ -23,6 +38,14 @@ sleep 1
 "$BUILD/services/tools/mc_tool" plan --timeout 120 | tee "$OUT/plan.txt" || { echo "mc: the plan request failed" >&2; exit 1; }
 # follow the execution until the controller is done, holds, or went back to plain balancing
 sleep 3
+if [ "$profile" = demo ]; then
+  sim=$("$BUILD/services/tools/mc_tool" status --timeout 6 | grep '^bullet_sim' || true)
+  case "$sim" in
+    *"slower than real time"*)
+      echo "mc: this machine runs the simulation slower than real time, which the controller's timing checks do not" \
+        "forgive: the climb may hold or fall. scripts/mc demo --lockstep runs it in lockstep instead." >&2 ;;
+  esac
+fi
 deadline=$(( $(date +%s) + ${MC_DEMO_TIMEOUT:-900} ))
 while :; do
   line=$("$BUILD/services/tools/mc_tool" status --timeout 1.5 | grep '^whole_body_ctrl' || true)

@@ -3,6 +3,7 @@
 //   out: EST_ROBOT_STATE (up to 1 kHz), SCENE (1 Hz), MC_STATUS
 // Modes: realtime (paced by the wall clock) or lockstep (one tick per ROBOT_COMMAND, N ticks
 // per SIM_COMMAND STEP), for deterministic tests faster than real time.
+#include <cstdio>
 #include <map>
 #include <random>
 
@@ -379,10 +380,36 @@ int run(Service& svc) {
   // ticks at once so that a stall does not turn into a burst.
   const auto start = mc::rt::Clock::now();
   double sim_offset = 0;
+  // The pace achieved, over windows of 5 s of the wall clock (a paused window does not count;
+  // the first is start-up): slower than 0.9 of real time is said on MC_STATUS.
+  double window_wall = -1, window_sim = 0;
+  bool slow = false, window_paused = false;
+  svc.every(5.0, [&] {
+    const double wall = std::chrono::duration<double>(mc::rt::Clock::now() - start).count();
+    const double now_sim = sim.world->time();
+    if (window_wall >= 0 && !window_paused && !sim.paused) {
+      const double factor = (now_sim - window_sim) / (wall - window_wall);
+      char text[256];
+      if (factor < 0.9) {
+        std::snprintf(text, sizeof text,
+                      "slower than real time: %.2f s simulated in %.2f s (x%.2f); the controller sees late states "
+                      "(a faster machine, or lockstep: scripts/mc demo --lockstep)",
+                      now_sim - window_sim, wall - window_wall, factor);
+        svc.report(text);
+        slow = true;
+      } else if (slow && factor >= 0.95) {
+        std::snprintf(text, sizeof text, "real time again (x%.2f)", factor);
+        svc.set_state(Service::State::kOk, text);
+        slow = false;
+      }
+    }
+    window_wall = wall, window_sim = now_sim, window_paused = sim.paused;
+  });
   while (!svc.stopping()) {
     const double wall = std::chrono::duration<double>(mc::rt::Clock::now() - start).count();
     if (sim.paused) {
       sim_offset = wall - sim.world->time();
+      window_paused = true;
     } else {
       const double behind = wall - sim_offset - sim.world->time();
       const int ticks = std::min(20, static_cast<int>(behind / sc.timestep));

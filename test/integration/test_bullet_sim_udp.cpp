@@ -6,9 +6,11 @@
 #include <array>
 #include <chrono>
 #include <cmath>
+#include <csignal>
 #include <fstream>
 #include <functional>
 #include <random>
+#include <thread>
 
 #include "child_process.hpp"
 #include "mc/channels.hpp"
@@ -319,6 +321,38 @@ TEST(BulletSimUdp, RealTimeModeFollowsTheWallClockAndPauses) {
   pause.command = mc::sim_command_t::RESUME;
   client.lcm.publish(mc::channels::SIM_COMMAND, &pause);
   EXPECT_TRUE(client.wait([&] { return client.last_state.utime > paused_at + 100000; }));
+  EXPECT_EQ(sim.stop(), 0);
+}
+
+// A machine too slow for real time (here: the simulator stopped for 2 s of a 5 s window) is
+// said on MC_STATUS with the pace achieved and what to do; once the pace is back, so is OK.
+TEST(BulletSimUdp, RealTimeModeSaysWhenTheMachineIsTooSlow) {
+  const std::string url = "udpm://239.255.76.67:7767?ttl=0";
+  Client client(url);
+  SimProcess sim(url, write_config("slow", "flat", "realtime", "fixed_base: true\n"));  // no controller here
+  ASSERT_TRUE(client.wait([&] { return client.last_state.utime > 100000; }));
+  auto said = [&](const std::string& text) {
+    for (const auto& s : client.statuses)
+      if (s.message.find(text) != std::string::npos) return true;
+    return false;
+  };
+  client.wait([] { return false; }, 5.5);  // past the start-up window
+  EXPECT_FALSE(said("slower than real time")) << "an idle machine keeps real time";
+  kill(sim.pid(), SIGSTOP);
+  std::this_thread::sleep_for(std::chrono::seconds(2));
+  kill(sim.pid(), SIGCONT);
+  ASSERT_TRUE(client.wait([&] { return said("slower than real time"); }, 8.0));
+  for (const auto& s : client.statuses)
+    if (s.message.find("slower than real time") != std::string::npos) {
+      EXPECT_EQ(s.state, mc::service_status_t::DEGRADED);
+      EXPECT_NE(s.message.find("scripts/mc demo --lockstep"), std::string::npos) << s.message;
+      double simulated = 0, wall = 0;
+      ASSERT_EQ(std::sscanf(s.message.c_str(), "slower than real time: %lf s simulated in %lf s", &simulated, &wall), 2)
+          << s.message;
+      EXPECT_NEAR(wall - simulated, 2.0, 0.5) << s.message;  // the 2 s stopped, less what it caught up
+      break;
+    }
+  EXPECT_TRUE(client.wait([&] { return said("real time again"); }, 12.0));
   EXPECT_EQ(sim.stop(), 0);
 }
 

@@ -22,6 +22,7 @@ class ChildProcess {
     if (posix_spawn(&pid_, args[0], nullptr, nullptr, args.data(), environ) != 0) pid_ = -1;
   }
   bool started() const { return pid_ > 0; }
+  pid_t pid() const { return pid_; }
   // Sends `signal`, waits, and returns the exit code (128 + signal when killed by one).
   int stop(int signal = SIGTERM) {
     if (pid_ <= 0) return -1;
