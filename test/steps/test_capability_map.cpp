@@ -4,6 +4,8 @@
 
 #include <chrono>
 #include <cstdio>
+#include <fstream>
+#include <iterator>
 
 #include "mc/model/urdf_loader.hpp"
 #include "mc/steps/capability_map.hpp"
@@ -54,6 +56,12 @@ TEST(CapabilityMap, IsTheSameOnOneOrTwoThreadsAndSurvivesASaveAndLoad) {
   for (size_t i = 0; i < one.reachable.size(); ++i) EXPECT_EQ(one.reachable[i].dx, two.reachable[i].dx);
   const std::string path = ::testing::TempDir() + "/capability.txt";
   one.save(path);
+  {  // the grid's candidates as bits
+    std::ifstream f(path);
+    std::string line;
+    for (int i = 0; i < 4; ++i) std::getline(f, line);
+    EXPECT_NE(line.find(" bits"), std::string::npos) << line;
+  }
   const CapabilityMap back = CapabilityMap::load(path);
   EXPECT_EQ(back.key, one.key);
   EXPECT_EQ(back.model_hash, "hash-a");
@@ -65,6 +73,52 @@ TEST(CapabilityMap, IsTheSameOnOneOrTwoThreadsAndSurvivesASaveAndLoad) {
   EXPECT_NE(toro_options().key("hash-a", g), toro_options().key("hash-b", g));
   EXPECT_NE(toro_options().key("hash-a", g), other.key("hash-a", g));
   EXPECT_EQ(toro_options().key("hash-a", g), one.key);
+}
+
+// A built map is a bit per candidate of its grid (TORO's 123 930: 31 kB); a step set off the
+// grid (a test's) lists its candidates; both come back exactly; broken bits name their line.
+TEST(CapabilityMap, SavesTheGridsBitsOrItsCandidatesAndSaysWhatIsBroken) {
+  CapabilityMap m;
+  m.key = "k", m.model_hash = "h", m.validated = 123930;
+  const std::vector<StepCandidate> all = m.grid.candidates();
+  ASSERT_EQ(all.size(), 123930u);
+  for (size_t i = 0; i < all.size(); i += 7) m.reachable.push_back(all[i]);
+  const std::string bits = ::testing::TempDir() + "/capability_bits.txt";
+  m.save(bits);
+  std::ifstream size(bits, std::ios::ate);
+  EXPECT_LT(static_cast<long>(size.tellg()), 40000L) << "a bit per candidate";
+  const CapabilityMap b = CapabilityMap::load(bits);
+  ASSERT_EQ(b.reachable.size(), m.reachable.size());
+  for (size_t i = 0; i < b.reachable.size(); ++i) {
+    EXPECT_EQ(b.reachable[i].dx, m.reachable[i].dx);
+    EXPECT_EQ(b.reachable[i].dyaw, m.reachable[i].dyaw);
+  }
+  CapabilityMap off = m;
+  off.reachable = {{0.1, 0.2, 0.0, 0.123}, {0.0125, 0.3, -0.01, 0.0}};  // not on the grid
+  const std::string list = ::testing::TempDir() + "/capability_list.txt";
+  off.save(list);
+  const CapabilityMap l = CapabilityMap::load(list);
+  ASSERT_EQ(l.reachable.size(), 2u);
+  EXPECT_EQ(l.reachable[0].dyaw, 0.123);
+  EXPECT_EQ(l.reachable[1].dx, 0.0125);
+  // A hex line with a letter that is not one.
+  std::string text;
+  {
+    std::ifstream f(bits);
+    text.assign(std::istreambuf_iterator<char>(f), std::istreambuf_iterator<char>());
+  }
+  size_t fifth = 0;
+  for (int i = 0; i < 4; ++i) fifth = text.find('\n', fifth) + 1;
+  text[fifth + 3] = 'x';
+  const std::string broken = ::testing::TempDir() + "/capability_broken.txt";
+  std::ofstream(broken) << text;
+  try {
+    CapabilityMap::load(broken);
+    ADD_FAILURE() << "a broken bit line was read";
+  } catch (const std::runtime_error& e) {
+    EXPECT_NE(std::string(e.what()).find("capability_broken.txt:5: not a hex digit: 'x'"), std::string::npos)
+        << e.what();
+  }
 }
 
 }  // namespace

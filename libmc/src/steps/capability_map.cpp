@@ -139,16 +139,58 @@ CandidateVerdict CapabilityValidator::validate(const StepCandidate& c, const Can
   return v;
 }
 
+namespace {
+
+// The index of `c` among grid.candidates(), or -1 when it is not exactly one of them.
+long grid_index(const CapabilityGrid& g, const std::vector<StepCandidate>& all, const StepCandidate& c) {
+  // the counts of candidates()
+  const long ny = static_cast<long>(std::floor((g.y_max - g.y_min) / g.resolution + 1e-9)) + 1,
+             nz = static_cast<long>(std::floor((g.z_max - g.z_min) / g.resolution + 1e-9)) + 1;
+  const long i = std::lround((c.dx - g.x_min) / g.resolution), j = std::lround((c.dy - g.y_min) / g.resolution),
+             k = std::lround((c.dz - g.z_min) / g.resolution);
+  const long h = g.headings > 1 ? std::lround((c.dyaw + 0.5 * g.heading_span) / g.heading_span * (g.headings - 1)) : 0;
+  const long at = ((i * ny + j) * nz + k) * g.headings + h;
+  if (i < 0 || j < 0 || k < 0 || h < 0 || j >= ny || k >= nz || h >= g.headings || at >= static_cast<long>(all.size()))
+    return -1;
+  const StepCandidate& a = all[static_cast<size_t>(at)];
+  return a.dx == c.dx && a.dy == c.dy && a.dz == c.dz && a.dyaw == c.dyaw ? at : -1;
+}
+
+}  // namespace
+
 void CapabilityMap::save(const std::string& path) const {
   std::ofstream out(path);
   if (!out) throw std::runtime_error("cannot write the capability map to " + path);
-  out << "mc_capability_map 2\n"
+  // A map of the grid's own candidates (every built one) is one bit per candidate, in hex; any
+  // other (a test's step set) lists its candidates.
+  const std::vector<StepCandidate> all = grid.check().empty() ? grid.candidates() : std::vector<StepCandidate>{};
+  std::vector<bool> bits(all.size(), false);
+  bool on_grid = !all.empty();
+  for (size_t n = 0; n < reachable.size() && on_grid; ++n) {
+    const long at = grid_index(grid, all, reachable[n]);
+    on_grid = at >= 0;
+    if (on_grid) bits[static_cast<size_t>(at)] = true;
+  }
+  out << "mc_capability_map 3\n"
       << key << " " << model_hash << " " << build_seconds << " " << threads << "\n"
       << std::setprecision(17) << grid.resolution << " " << grid.x_min << " " << grid.x_max << " " << grid.y_min << " "
       << grid.y_max << " " << grid.z_min << " " << grid.z_max << " " << grid.headings << " " << grid.heading_span
       << "\n"
-      << validated << " " << reachable.size() << "\n";
-  for (const StepCandidate& c : reachable) out << c.dx << " " << c.dy << " " << c.dz << " " << c.dyaw << "\n";
+      << validated << " " << reachable.size() << " " << (on_grid ? "bits" : "list") << "\n";
+  if (on_grid) {
+    static const char* hex = "0123456789abcdef";
+    for (size_t n = 0; n < bits.size(); n += 256) {  // 64 hex digits a line
+      std::string line;
+      for (size_t d = n; d < std::min(bits.size(), n + 256); d += 4) {
+        int v = 0;
+        for (size_t b = 0; b < 4; ++b) v = v << 1 | (d + b < bits.size() && bits[d + b] ? 1 : 0);
+        line += hex[v];
+      }
+      out << line << "\n";
+    }
+  } else {
+    for (const StepCandidate& c : reachable) out << c.dx << " " << c.dy << " " << c.dz << " " << c.dyaw << "\n";
+  }
   if (!out) throw std::runtime_error("failed to write the capability map to " + path);
 }
 
@@ -160,18 +202,42 @@ CapabilityMap CapabilityMap::load(const std::string& path) {
   };
   std::string magic;
   int version = 0;
-  if (!(in >> magic >> version) || magic != "mc_capability_map" || (version != 1 && version != 2))
-    throw fail(1, "not a capability map (version 1 or 2)");
+  if (!(in >> magic >> version) || magic != "mc_capability_map" || version < 1 || version > 3)
+    throw fail(1, "not a capability map (version 1, 2 or 3)");
   CapabilityMap m;
   CapabilityGrid& g = m.grid;
   size_t count = 0;
   if (!(in >> m.key >> m.model_hash)) throw fail(2, "no key and model hash");
-  if (version == 2 && !(in >> m.build_seconds >> m.threads)) throw fail(2, "no build time and threads");
+  if (version >= 2 && !(in >> m.build_seconds >> m.threads)) throw fail(2, "no build time and threads");
   if (!(in >> g.resolution >> g.x_min >> g.x_max >> g.y_min >> g.y_max >> g.z_min >> g.z_max >> g.headings >>
         g.heading_span))
     throw fail(3, "a broken grid line");
   if (const std::string err = g.check(); !err.empty()) throw fail(3, err);
-  if (!(in >> m.validated >> count) || count > 10000000) throw fail(4, "a broken count line");
+  std::string format = "list";
+  if (!(in >> m.validated >> count) || count > 10000000 || (version >= 3 && !(in >> format)) ||
+      (format != "list" && format != "bits"))
+    throw fail(4, "a broken count line");
+  if (format == "bits") {
+    const std::vector<StepCandidate> all = g.candidates();
+    std::string line;
+    size_t n = 0;
+    for (int row = 5; n < all.size(); ++row) {
+      if (!(in >> line))
+        throw fail(row, "the bits end before the grid's " + std::to_string(all.size()) + " candidates");
+      for (char ch : line) {
+        const int v = ch >= '0' && ch <= '9' ? ch - '0' : ch >= 'a' && ch <= 'f' ? ch - 'a' + 10 : -1;
+        if (v < 0) throw fail(row, std::string("not a hex digit: '") + ch + "'");
+        for (int b = 3; b >= 0; --b, ++n)
+          if (v >> b & 1) {
+            if (n >= all.size()) throw fail(row, "a bit beyond the grid's candidates");
+            m.reachable.push_back(all[n]);
+          }
+      }
+    }
+    if (m.reachable.size() != count)
+      throw fail(4, std::to_string(m.reachable.size()) + " bits set, not the " + std::to_string(count) + " counted");
+    return m;
+  }
   m.reachable.resize(count);
   for (size_t i = 0; i < count; ++i) {
     StepCandidate& c = m.reachable[i];
