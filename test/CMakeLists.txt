@@ -43,6 +43,7 @@ mc_script_test(tools.process_manager integration/process_manager.sh TIMEOUT 120 
 mc_script_test(tools.cli_and_service_errors integration/cli_errors.sh TIMEOUT 60)
 mc_script_test(tools.recorder_reports_a_full_disk integration/recorder.sh TIMEOUT 60)
 mc_script_test(tools.echo_json_lines integration/echo.sh TIMEOUT 60)
+mc_script_test(tools.plan_request_shows_progress integration/plan_progress.sh TIMEOUT 120)
 mc_script_test(tools.spy_starts_with_types integration/spy.sh TIMEOUT 60)
 mc_script_test(style.clang_format integration/style.sh TIMEOUT 60)
 # The fuzz campaign: every service on one group, >= 2000 hostile messages per channel (all 14)

@@ -169,6 +169,7 @@ int plan(int argc, char** argv) {
     int64_t id = 0;
     bool done = false, planner_up = false;
     mc::whole_body_plan_t answer;
+    std::string progress;  // the planner's last "request ID: transition k/N ..." of our request
   } ctx;
   lcm.subscribeFunction<mc::whole_body_plan_t, Ctx*>(
       mc::channels::WHOLE_BODY_PLAN,
@@ -179,7 +180,16 @@ int plan(int argc, char** argv) {
   lcm.subscribeFunction<mc::service_status_t, Ctx*>(
       mc::channels::MC_STATUS,
       [](const lcm::ReceiveBuffer*, const std::string&, const mc::service_status_t* st, Ctx* c) {
-        if (st->name == "contact_planner") c->planner_up = true;
+        if (st->name != "contact_planner") return;
+        c->planner_up = true;
+        // Its progress on our request, printed once per transition planned.
+        const std::string mine = "request " + std::to_string(c->id) + ": transition ";
+        const size_t at = c->id ? st->message.find(mine) : std::string::npos;
+        if (at == std::string::npos) return;
+        const std::string line = st->message.substr(at, st->message.find(';', at) - at);
+        if (line != c->progress) std::printf("planning: %s\n", line.substr(mine.size() - 11).c_str());
+        std::fflush(stdout);
+        c->progress = line;
       },
       &ctx);
   const auto end = std::chrono::steady_clock::now() + std::chrono::duration<double>(timeout);
