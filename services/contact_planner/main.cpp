@@ -110,6 +110,7 @@ struct Planner {
     } catch (const std::exception& e) {
       return svc.report(std::string("ROBOT_MODEL refused: ") + e.what());
     }
+    for (const std::string& w : model->warnings) svc.report("ROBOT_MODEL " + m.robot_name + ": " + w);
     model_hash = m.content_hash;
     checker.reset();
     svc.log().info("model " + model->name + " (hash " + model_hash + ")");

@@ -29,6 +29,7 @@ int main(int argc, char** argv) {
         mc::RobotModelFile model = mc::read_robot_model(path);  // a missing or broken file stops us here
         int64_t loaded_mtime = mtime_ns(path);
         svc.log().info("publishing " + model.robot_name + " from " + path + " (hash " + model.content_hash + ")");
+        for (const std::string& w : model.warnings) svc.report(path + ": " + w);
 
         auto publish = [&] {
           if (const int64_t m = mtime_ns(path); m != loaded_mtime) {

@@ -43,7 +43,7 @@ RobotModelFile read_robot_model(const std::string& path) {
   // Never publish a model the consumers cannot load: libmc's own loader reads it first and
   // names what is wrong (a joint naming a missing link, a bad limit, no mass).
   try {
-    load_urdf_string(m.urdf, path);
+    m.warnings = load_urdf_string(m.urdf, path).warnings;
   } catch (const std::exception& e) {
     throw std::runtime_error(path + ": not a usable robot model: " + e.what());
   }

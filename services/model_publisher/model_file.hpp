@@ -3,13 +3,15 @@
 
 #include <cstdint>
 #include <string>
+#include <vector>
 
 namespace mc {
 
 struct RobotModelFile {
   std::string robot_name;
   std::string urdf;
-  std::string content_hash;  // hex FNV-1a 64 of `urdf`
+  std::string content_hash;           // hex FNV-1a 64 of `urdf`
+  std::vector<std::string> warnings;  // what libmc's loader leaves out (Model::warnings)
 };
 
 // 64-bit FNV-1a: a cheap, stable content hash (not a cryptographic one).

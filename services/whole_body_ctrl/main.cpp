@@ -90,6 +90,7 @@ struct Controller {
       return svc.report(std::string("ROBOT_MODEL refused: ") + e.what());
     }
     model_hash = m.content_hash;
+    for (const std::string& w : model->warnings) svc.report("ROBOT_MODEL " + m.robot_name + ": " + w);
   }
 
   void on_plan(const mc::whole_body_plan_t& p) {

@@ -369,6 +369,7 @@ int run(Service& svc) {
   sim.publish_scene();
   sim.publish_state();
   svc.log().info("simulating " + sim.model.name + " in " + sim.scene.name + " (" + mode + ")");
+  for (const std::string& w : sim.model.warnings) svc.report(cfg.path("urdf") + ": " + w);
 
   if (sim.lockstep) {
     svc.every(0.001, [&] {

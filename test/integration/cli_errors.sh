@@ -84,3 +84,26 @@ set -e
 [ "$rc" != 0 ] || fail ".ci/run exited 0 although ctest failed: $(cat "$TMP/ci.txt")"
 grep -q "No tests were found" "$TMP/ci.txt" || fail "unexpected .ci/run output: $(cat "$TMP/ci.txt")"
 pass ".ci/run fails when the tests fail"
+
+# A collision mesh the model leaves out is reported on MC_STATUS, not dropped silently.
+cat >"$TMP/mesh.urdf" <<'URDF'
+<robot name="meshy">
+  <link name="base"><inertial><mass value="1"/><inertia ixx="0.1" iyy="0.1" izz="0.1" ixy="0" ixz="0" iyz="0"/></inertial></link>
+  <link name="arm"><inertial><mass value="1"/><inertia ixx="0.1" iyy="0.1" izz="0.1" ixy="0" ixz="0" iyz="0"/></inertial>
+    <collision><geometry><mesh filename="package://meshy/arm.stl"/></geometry></collision></link>
+  <joint name="shoulder" type="revolute"><parent link="base"/><child link="arm"/><axis xyz="0 0 1"/>
+    <limit lower="-1" upper="1" effort="10" velocity="1"/></joint>
+</robot>
+URDF
+printf 'urdf: %s\nrate: 5\n' "$TMP/mesh.urdf" >"$TMP/mesh.yaml"
+"$MODEL_PUBLISHER" --name meshy_publisher --config "$TMP/mesh.yaml" >"$TMP/mesh.out" 2>&1 &
+PIDS+=($!)
+line=""
+for i in $(seq 1 20); do
+  line=$("$MC_TOOL" status --timeout 0.5 2>/dev/null | grep "^meshy_publisher " || true)
+  [ -n "$line" ] && break
+done
+echo "$line" | grep -q "degraded .*link 'arm': a collision mesh (package://meshy/arm.stl) is left out" ||
+  fail "a collision mesh was not reported: ${line:-no heartbeat} $(cat "$TMP/mesh.out")"
+pass "a collision mesh left out is reported: link 'arm'"
+

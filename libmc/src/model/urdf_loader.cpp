@@ -164,7 +164,13 @@ Model build(const urdf::ModelInterface& urdf, const std::string& origin) {
         const auto& sp = static_cast<const urdf::Sphere&>(g);
         s.type = CollisionShape::Type::kSphere, s.size = Vec3::Constant(sp.radius);
       } else {
-        continue;  // meshes: not used by our collision models
+        const std::string what = g.type == urdf::Geometry::MESH
+                                     ? "a collision mesh (" + static_cast<const urdf::Mesh&>(g).filename + ")"
+                                     : std::string("a collision geometry of unknown type");
+        model.warnings.push_back("link '" + link.name + "': " + what +
+                                 " is left out (boxes, cylinders and spheres only): planner, controller checks and "
+                                 "simulator do not see that part of the link");
+        continue;
       }
       model.collisions.push_back(s);
     }

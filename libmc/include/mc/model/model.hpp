@@ -77,6 +77,9 @@ class Model {
   std::vector<Joint> joints;  // joints[b - 1] moves bodies[b]
   std::vector<Frame> frames;
   std::vector<CollisionShape> collisions;
+  // What the URDF has that the model leaves out (collision meshes), one sentence each: a service
+  // that loads a model reports them, so that nothing is dropped silently.
+  std::vector<std::string> warnings;
   double total_mass = 0;
   std::vector<double> subtree_mass;  // mass of each body and all its descendants
   Vec3 gravity = Vec3(0, 0, -9.81);  // [m/s^2] world frame
