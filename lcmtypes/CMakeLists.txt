@@ -9,7 +9,8 @@ foreach(lcm_file ${MC_LCM_FILES})
   get_filename_component(type ${lcm_file} NAME_WE)
   list(APPEND lcm_headers ${gen_dir}/mc/${type}.hpp)
 endforeach()
-set(support_headers ${gen_dir}/mc/msg_check.hpp ${gen_dir}/mc/msg_testing.hpp ${gen_dir}/mc/channels.hpp)
+set(support_headers ${gen_dir}/mc/msg_check.hpp ${gen_dir}/mc/msg_testing.hpp ${gen_dir}/mc/channels.hpp
+  ${gen_dir}/mc/msg_summary.hpp)
 
 add_custom_command(
   OUTPUT ${lcm_headers}
@@ -21,7 +22,7 @@ add_custom_command(
   OUTPUT ${support_headers}
   COMMAND ${Python3_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/gen_msg_support.py ${gen_dir} ${MC_CHANNELS_YAML} ${MC_LCM_FILES}
   DEPENDS ${MC_LCM_FILES} ${MC_CHANNELS_YAML} ${CMAKE_CURRENT_SOURCE_DIR}/gen_msg_support.py
-  COMMENT "gen_msg_support.py: message checks, test helpers and channel names"
+  COMMENT "gen_msg_support.py: message checks, test helpers, summaries and channel names"
   VERBATIM)
 add_custom_target(mc_lcmtypes_gen DEPENDS ${lcm_headers} ${support_headers})
 

@@ -1,6 +1,7 @@
 // mc_tool: small LCM helpers behind scripts/mc.
 //   mc_tool status [--timeout S] [--lcm-url URL]   latest MC_STATUS heartbeat of each service
-//   mc_tool logdump FILE                            one line per event: channel, bytes, FNV-1a of the payload
+//   mc_tool logdump FILE                            one line per event: channel, bytes, FNV-1a of the payload,
+//                                                   the decoded message's summary
 //   mc_tool reset [--lcm-url URL]                   the simulator back to its scene's initial state
 //   mc_tool plan [--seed N] [--timeout S] [--lcm-url URL]
 //                                                   asks contact_planner for the scene's task (FROM_SCENE)
@@ -18,6 +19,7 @@
 #include "mc/channels.hpp"
 #include "mc/contact_plan_request_t.hpp"
 #include "mc/msg_check.hpp"
+#include "mc/msg_summary.hpp"
 #include "mc/service_status_t.hpp"
 #include "mc/sim_command_t.hpp"
 #include "mc/whole_body_plan_t.hpp"
@@ -31,7 +33,8 @@ int usage(FILE* to = stderr) {
                "  status [--timeout SECONDS] [--lcm-url URL]\n"
                "      the latest MC_STATUS heartbeat of each service, a line each\n"
                "  logdump FILE\n"
-               "      one line per event of an LCM log: channel, bytes, FNV-1a of the payload\n"
+               "      one line per event of an LCM log: channel, bytes, FNV-1a of the payload and the\n"
+               "      decoded message's scalars, strings (cut) and array lengths\n"
                "      (decoded messages: scripts/mc echo CHANNEL FILE)\n"
                "  reset [--lcm-url URL]\n"
                "      the simulator back to its scene's initial state\n"
@@ -122,8 +125,20 @@ int logdump(const char* path) {
     return 1;
   }
   while (lcm_eventlog_event_t* e = lcm_eventlog_read_next_event(log)) {
-    std::printf("%s %d %016llx\n", e->channel, e->datalen,
-                static_cast<unsigned long long>(fnv1a64(static_cast<const uint8_t*>(e->data), e->datalen)));
+    // channel, bytes and hash (what replays compare), then the decoded message's summary
+    std::string text;
+    const bool known = mc::channels::with_channel_type(e->channel, [&](auto tag) {
+      using T = typename decltype(tag)::type;
+      T m;
+      if (m.decode(e->data, 0, e->datalen) == e->datalen)
+        text = mc::msg::summary(m);
+      else
+        text = " (does not decode as its channel's type)";
+    });
+    if (!known) text = " (a channel the pipeline does not define)";
+    std::printf("%s %d %016llx%s\n", e->channel, e->datalen,
+                static_cast<unsigned long long>(fnv1a64(static_cast<const uint8_t*>(e->data), e->datalen)),
+                text.c_str());
     lcm_eventlog_free_event(e);
   }
   lcm_eventlog_destroy(log);

@@ -46,7 +46,8 @@ for p in $pids; do
   ! kill -0 "$p" 2>/dev/null || fail "process $p is still running after mc down"
 done
 ls "$MC_LOG_DIR"/*.lcmlog >/dev/null || fail "mc up --record wrote no LCM log"
-"$MC_TOOL" logdump "$MC_LOG_DIR"/*.lcmlog | grep -q '^ROBOT_MODEL ' || fail "the recording has no ROBOT_MODEL"
+"$MC_TOOL" logdump "$MC_LOG_DIR"/*.lcmlog >"$TMP/dump.txt"  # whole: grep -q would cut the pipe
+grep -q "^ROBOT_MODEL [0-9]* [0-9a-f]* utime=[0-9]* robot_name=\"toro\"" "$TMP/dump.txt" || fail "the recording has no ROBOT_MODEL: $(head -3 "$TMP/dump.txt")"
 pass "mc down left nothing running; the recording holds ROBOT_MODEL"
 
 # a service that cannot start: mc up says which and exits non-zero
