@@ -173,9 +173,11 @@ struct Planner {
       return refuse(r, "EST_ROBOT_STATE: " + err);
     if (queue.size() >= max_queue)
       return refuse(r, "busy: " + std::to_string(queue.size()) + " requests are waiting already");
-    if (!checker)
+    if (!checker) {
       checker = std::make_shared<mc::CollisionChecker>(*model, mc::convert::to_obstacles(scene),
                                                        mc::Configuration::neutral(*model));
+      checker->set_contact_tolerances(feet.surface_tolerance, feet.grasp_tolerance);  // the config's, everywhere
+    }
     Job job;
     job.request = r;
     job.model = model;

@@ -57,6 +57,19 @@ TEST(Collision, HeadAgainstABoxMatchesTheGeometry) {
   }
 }
 
+// The supports of a contact: within the sole's and the grasp's tolerances, as configured.
+TEST(Collision, ContactSurfacesFollowTheConfiguredTolerances) {
+  const Model& m = toro();
+  CollisionChecker checker(m, {box("floor", Vec3(0, 0, -0.05), Vec3(2, 2, 0.1))}, Configuration::neutral(m));
+  const Vec3 sole(0.3, 0.0, 0.012), hand(0.3, 0.0, 0.04);  // 12 mm and 40 mm above the floor
+  EXPECT_TRUE(checker.contact_surfaces(sole, true).empty()) << "5 mm by default";
+  EXPECT_EQ(checker.contact_surfaces(hand, false).size(), 1u) << "5 cm by default";
+  checker.set_contact_tolerances(0.015, 0.03);
+  EXPECT_EQ(checker.contact_surfaces(sole, true).size(), 1u);
+  EXPECT_TRUE(checker.contact_surfaces(hand, false).empty());
+  EXPECT_DOUBLE_EQ(checker.surface_tolerance(), 0.015);
+}
+
 TEST(Collision, AllowedContactsAreNotReported) {
   const Model& m = toro();
   Configuration c = Configuration::neutral(m);

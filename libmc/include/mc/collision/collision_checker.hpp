@@ -46,11 +46,18 @@ class CollisionChecker {
   void set_allowed(std::vector<std::pair<int, int>> body_obstacle) { allowed_ = std::move(body_obstacle); }
   // The obstacles a point lies on or within `tolerance` of: the supports of a contact.
   std::vector<int> obstacles_near(const Vec3& point, double tolerance) const;
-  // The obstacles a contact at `point` holds on: within 5 mm of a sole (unilateral), within 5 cm
-  // of a grasp point (the rail's axis is inside the closed gripper, its surface a rail radius away).
+  // The obstacles a contact at `point` holds on: within surface_tolerance of a sole
+  // (unilateral), within grasp_tolerance of a grasp point (the rail's axis is inside the closed
+  // gripper, its surface a rail radius away). The planner's config sets both.
   std::vector<int> contact_surfaces(const Vec3& point, bool unilateral) const {
-    return obstacles_near(point, unilateral ? 0.005 : 0.05);
+    return obstacles_near(point, unilateral ? surface_tolerance_ : grasp_tolerance_);
   }
+  void set_contact_tolerances(double surface, double grasp) {
+    surface_tolerance_ = surface;
+    grasp_tolerance_ = grasp;
+  }
+  double surface_tolerance() const { return surface_tolerance_; }
+  double grasp_tolerance() const { return grasp_tolerance_; }
 
   // Places the robot shapes from the kinematics in `data` (after forward_kinematics).
   void update(const Data& data);
@@ -68,6 +75,7 @@ class CollisionChecker {
   bool allowed(int shape, int obstacle) const;
 
   const Model& model_;
+  double surface_tolerance_ = 0.005, grasp_tolerance_ = 0.05;  // [m]
   std::vector<Obstacle> obstacles_;
   std::unique_ptr<Fcl> fcl_;
   std::vector<std::pair<int, int>> self_pairs_;
