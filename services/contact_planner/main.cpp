@@ -1,5 +1,5 @@
 // contact_planner: whole-body multi-contact plans (Sec. V, VI) on LCM.
-//   in:  ROBOT_MODEL, SCENE, EST_ROBOT_STATE, CONTACT_PLAN_REQUEST
+//   in:  ROBOT_MODEL, SCENE, EST_ROBOT_STATE, CONTACT_PLAN_REQUEST, FOOTSTEP_PLAN (kept for requests naming one)
 //   out: WHOLE_BODY_PLAN (one per request, also for rejected or failed ones), MC_STATUS
 // Requests are planned one at a time on a worker thread, in arrival order, so the service keeps
 // answering (heartbeat, progress, more requests queued) while it plans. The same seed and the
@@ -12,6 +12,7 @@
 #include "mc/contact_plan_request_t.hpp"
 #include "mc/convert/plan.hpp"
 #include "mc/convert/scene.hpp"
+#include "mc/footstep_plan_t.hpp"
 #include "mc/model/urdf_loader.hpp"
 #include "mc/robot_model_t.hpp"
 #include "mc/runtime/service.hpp"
@@ -154,7 +155,30 @@ struct Planner {
     svc.publish(mc::channels::WHOLE_BODY_PLAN, answer(r, mc::whole_body_plan_t::INVALID_REQUEST, why));
   }
 
-  void on_request(const mc::contact_plan_request_t& r) {
+  // The last FOOTSTEP_PLANs heard, for FROM_FOOTSTEPS requests that name one.
+  std::deque<mc::footstep_plan_t> footstep_plans;
+  static constexpr size_t kFootstepPlansKept = 16;
+  void on_footstep_plan(const mc::footstep_plan_t& f) {
+    footstep_plans.push_back(f);
+    if (footstep_plans.size() > kFootstepPlansKept) footstep_plans.pop_front();
+  }
+
+  void on_request(const mc::contact_plan_request_t& request) {
+    mc::contact_plan_request_t r = request;
+    if (r.mode == mc::contact_plan_request_t::FROM_FOOTSTEPS && r.num_footsteps == 0 && r.footstep_plan_id != 0) {
+      const mc::footstep_plan_t* named = nullptr;
+      for (const auto& f : footstep_plans)
+        if (f.request_id == r.footstep_plan_id) named = &f;
+      if (!named)
+        return refuse(r, "FROM_FOOTSTEPS names FOOTSTEP_PLAN " + std::to_string(r.footstep_plan_id) +
+                             ", which has not been heard (the planner keeps the last " +
+                             std::to_string(kFootstepPlansKept) + ")");
+      if (named->status != mc::footstep_plan_t::OK)
+        return refuse(
+            r, "FOOTSTEP_PLAN " + std::to_string(r.footstep_plan_id) + " has no steps to take: " + named->message);
+      r.footsteps = named->steps;
+      r.num_footsteps = named->num_steps;
+    }
     if (r.mode == mc::contact_plan_request_t::LAST_PLAN) {  // the last plan again, unchanged
       if (!has_last_plan) return refuse(r, "LAST_PLAN: no plan has been made yet");
       mc::whole_body_plan_t again = last_plan;
@@ -315,6 +339,9 @@ int run(Service& svc) {
   svc.subscribe<mc::scene_t>(mc::channels::SCENE,
                              [&](const mc::scene_t& s, const mc::rt::Received&) { p.on_scene(s); });
   p.state = &svc.keep_latest<mc::robot_state_t>(mc::channels::EST_ROBOT_STATE);
+  svc.subscribe<mc::footstep_plan_t>(
+      mc::channels::FOOTSTEP_PLAN,
+      [&](const mc::footstep_plan_t& f, const mc::rt::Received&) { p.on_footstep_plan(f); });
   svc.subscribe<mc::contact_plan_request_t>(
       mc::channels::CONTACT_PLAN_REQUEST,
       [&](const mc::contact_plan_request_t& r, const mc::rt::Received&) { p.on_request(r); });

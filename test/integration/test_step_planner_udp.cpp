@@ -13,12 +13,14 @@
 #include "child_process.hpp"
 #include "mc/channels.hpp"
 #include "mc/contact_plan_request_t.hpp"
+#include "mc/convert/perception.hpp"
 #include "mc/footstep_plan_t.hpp"
 #include "mc/footstep_request_t.hpp"
 #include "mc/robot_model_t.hpp"
 #include "mc/service_status_t.hpp"
 #include "mc/sim_command_t.hpp"
 #include "mc/steps/capability_map.hpp"
+#include "mc/surface_map_t.hpp"
 #include "mc/whole_body_plan_t.hpp"
 #include "model_file.hpp"
 
@@ -156,8 +158,56 @@ TEST(StepPlannerUdp, StepsUpThePaperStairsRefusesAGoalOffTheMapAndAStaleMap) {
   EXPECT_NE(other_options.message.find("capability.yaml"), std::string::npos) << other_options.message;
 }
 
-// The two planners together: step_planner's footsteps onto the first step, forwarded as they
-// are to contact_planner (FROM_FOOTSTEPS), come back as a whole-body plan.
+// Over the perceived map: NO_MAP until a SURFACE_MAP arrives, then footsteps onto its surfaces,
+// each step naming the map surface it stands on.
+TEST(StepPlannerUdp, PlansOverTheSurfaceMapItHears) {
+  const std::string url = "udpm://239.255.76.67:7815?ttl=0";
+  mc::testing::ChildProcess model({MC_MODEL_PUBLISHER, "--lcm-url", url, "--config",
+                                   write("model3", "urdf: " + kConfig + "/robots/toro/toro.urdf\nrate: 2.0\n")});
+  mc::testing::ChildProcess planner(
+      {MC_STEP_PLANNER, "--lcm-url", url, "--config",
+       write("planner3", "capability_map: " + write_map("", "map3") + "\nsurfaces: map\n")});
+  Client client(url);
+  ASSERT_TRUE(client.said("capability map matches toro"));
+  const mc::footstep_plan_t none = client.ask(1, 0.80, 0.10);
+  EXPECT_EQ(none.status, mc::footstep_plan_t::NO_MAP);
+  EXPECT_NE(none.message.find("no SURFACE_MAP yet"), std::string::npos) << none.message;
+  // The ground, then two treads of 0.05 m rise, as surface_mapper publishes them (world frame).
+  auto rect = [](int64_t id, double x0, double x1, double y0, double y1, double z) {
+    mc::MapSurface m;
+    m.id = id;
+    m.boundary = {mc::Vec3(x0, y0, z), mc::Vec3(x1, y0, z), mc::Vec3(x1, y1, z), mc::Vec3(x0, y1, z)};
+    m.centroid = mc::Vec3(0.5 * (x0 + x1), 0.5 * (y0 + y1), z);
+    m.area = (x1 - x0) * (y1 - y0);
+    m.observations = 5;
+    m.complete = true;
+    return m;
+  };
+  const mc::surface_map_t map = mc::convert::to_msg(
+      {rect(101, -0.5, 0.3, -0.6, 0.6, 0.0), rect(102, 0.3, 0.6, -0.5, 0.5, 0.05), rect(103, 0.6, 1.2, -0.6, 0.6, 0.1)},
+      1000);
+  mc::footstep_plan_t plan;
+  ASSERT_TRUE(client.wait([&] {
+    client.lcm.publish(mc::channels::SURFACE_MAP, &map);
+    client.wait([] { return false; }, 0.1);
+    plan = client.ask(2, 0.90, 0.10);
+    return plan.status != mc::footstep_plan_t::NO_MAP;
+  }));
+  ASSERT_EQ(plan.status, mc::footstep_plan_t::OK) << plan.message;
+  EXPECT_EQ(plan.steps.back().surface_id, 103) << "on the second tread";
+  bool on_first = false;
+  for (const auto& st : plan.steps) {
+    EXPECT_TRUE(st.surface_id >= 101 && st.surface_id <= 103) << st.surface_id;
+    on_first |= st.surface_id == 102;
+    const double z = st.surface_id == 101 ? 0.0 : st.surface_id == 102 ? 0.05 : 0.1;
+    EXPECT_NEAR(st.sole_pose.position[2], z, 1e-9) << "on its surface's plane";
+  }
+  EXPECT_TRUE(on_first) << "up the first tread, not over it";
+}
+
+// The two planners together: a FROM_FOOTSTEPS request that names step_planner's FOOTSTEP_PLAN
+// onto the first step (contact_planner keeps the plans it hears) comes back as a whole-body
+// plan; one naming a plan never heard, or one without a path, is refused with the reason.
 TEST(StepPlannerUdp, ItsFootstepsBecomeAWholeBodyPlan) {
   const std::string url = "udpm://239.255.76.67:7828?ttl=0";
   const std::string map = write_map();
@@ -195,18 +245,32 @@ TEST(StepPlannerUdp, ItsFootstepsBecomeAWholeBodyPlan) {
     return false;
   }));
   ASSERT_EQ(steps_plan.status, mc::footstep_plan_t::OK) << steps_plan.message;
-  mc::contact_plan_request_t r{};
-  r.utime = 1;
-  r.request_id = 7;
-  r.mode = mc::contact_plan_request_t::FROM_FOOTSTEPS;
-  r.footsteps = steps_plan.steps;
-  r.num_footsteps = steps_plan.num_steps;
-  r.seed = 1;
-  r.time_limit = 60;
-  client.lcm.publish(mc::channels::CONTACT_PLAN_REQUEST, &r);
-  ASSERT_TRUE(client.wait([&] { return !plans.empty(); }, 90.0)) << "no WHOLE_BODY_PLAN";
-  EXPECT_EQ(plans.back().request_id, 7);
-  EXPECT_EQ(plans.back().status, mc::whole_body_plan_t::OK) << plans.back().message;
+  const mc::footstep_plan_t no_path = client.ask(2, 30.0, 0.0);
+  ASSERT_EQ(no_path.status, mc::footstep_plan_t::NO_PATH);
+  auto ask_contacts = [&](int64_t id, int64_t footstep_plan) {
+    mc::contact_plan_request_t r{};
+    r.utime = 1;
+    r.request_id = id;
+    r.mode = mc::contact_plan_request_t::FROM_FOOTSTEPS;
+    r.footstep_plan_id = footstep_plan;  // no footsteps of its own: the named plan's
+    r.seed = 1;
+    r.time_limit = 60;
+    const size_t before = plans.size();
+    client.lcm.publish(mc::channels::CONTACT_PLAN_REQUEST, &r);
+    EXPECT_TRUE(client.wait([&] { return plans.size() > before; }, 90.0)) << "no WHOLE_BODY_PLAN for " << id;
+    return plans.empty() ? mc::whole_body_plan_t{} : plans.back();
+  };
+  const mc::whole_body_plan_t unknown = ask_contacts(5, 999);
+  EXPECT_EQ(unknown.status, mc::whole_body_plan_t::INVALID_REQUEST);
+  EXPECT_NE(unknown.message.find("names FOOTSTEP_PLAN 999, which has not been heard"), std::string::npos)
+      << unknown.message;
+  const mc::whole_body_plan_t pathless = ask_contacts(6, 2);
+  EXPECT_EQ(pathless.status, mc::whole_body_plan_t::INVALID_REQUEST);
+  EXPECT_NE(pathless.message.find("FOOTSTEP_PLAN 2 has no steps to take: " + no_path.message), std::string::npos)
+      << pathless.message;
+  const mc::whole_body_plan_t whole = ask_contacts(7, steps_plan.request_id);
+  EXPECT_EQ(whole.request_id, 7);
+  EXPECT_EQ(whole.status, mc::whole_body_plan_t::OK) << whole.message;
 }
 
 }  // namespace
