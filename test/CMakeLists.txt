@@ -235,7 +235,7 @@ target_link_libraries(test_steps PRIVATE mc_steps GTest::gtest_main)
 target_compile_definitions(test_steps PRIVATE MC_CONFIG_DIR="${MC_CONFIG_DIR}")
 gtest_discover_tests(test_steps DISCOVERY_MODE PRE_TEST)
 add_executable(test_step_planner_udp integration/test_step_planner_udp.cpp)
-target_link_libraries(test_step_planner_udp PRIVATE mc_lcmtypes mc_steps mc_model_file mc_capability_config GTest::gtest_main)
+target_link_libraries(test_step_planner_udp PRIVATE mc_lcmtypes mc_convert mc_steps mc_model_file mc_capability_config GTest::gtest_main)
 target_include_directories(test_step_planner_udp PRIVATE support)
 target_compile_definitions(test_step_planner_udp PRIVATE MC_CONFIG_DIR="${MC_CONFIG_DIR}"
   MC_BULLET_SIM="$<TARGET_FILE:bullet_sim>" MC_STEP_PLANNER="$<TARGET_FILE:step_planner>"

@@ -212,6 +212,20 @@ TEST(FootstepSearch, AGapTooWideIsNoPathQuickly) {
   EXPECT_LT(plan.planning_time, 0.01) << "known before searching";
 }
 
+TEST(FootstepSearch, ARiseJustBeyondTheLegsIsSearchedToTheEndAndRefused) {
+  // 0.22 m: within what the pre-check allows (a step's dz range plus a grid step), beyond what
+  // a step reaches (0.2 m plus half a grid step). The duplicate-stance pruning ends the search.
+  Case c;
+  c.surfaces = {rect(1, -0.15, 0.15, -0.17, 0.17, 0), rect(2, 0.15, 1.0, -0.5, 0.5, 0.22)};  // room for the two soles
+  c.goal.stance = sole(0.7, 0, 0.22);
+  const FootstepPlan plan = run(c);
+  EXPECT_EQ(plan.status, FootstepStatus::kNoPath) << plan.message;
+  EXPECT_NE(plan.message.find("no stance reaches the goal: every reachable stance searched"), std::string::npos)
+      << plan.message;
+  EXPECT_GT(plan.expansions, 10) << "searched, not refused by the pre-check";
+  EXPECT_LT(plan.planning_time, 1.0) << "ended by pruning, not by the budget";
+}
+
 TEST(FootstepSearch, RefusesBadRequestsAndReportsNoMap) {
   Case c;
   c.surfaces = {rect(1, -1, 4, -2, 2, 0)};
