@@ -9,6 +9,7 @@
 #include <fstream>
 #include <functional>
 
+#include "box_steps.hpp"
 #include "capability_config.hpp"
 #include "child_process.hpp"
 #include "mc/channels.hpp"
@@ -37,10 +38,7 @@ std::string write_map(const std::string& key = "", const std::string& name = "ma
   m.model_hash = mc::read_robot_model(kConfig + "/robots/toro/toro.urdf").content_hash;  // as model_publisher
   const mc::CapabilityConfig toro = mc::load_capability_config(kConfig + "/robots/toro/capability.yaml");
   m.key = key.empty() ? toro.options.key(m.model_hash, toro.grid) : key;
-  for (double dx = -0.1; dx <= 0.35 + 1e-9; dx += 0.025)
-    for (double dy = 0.15; dy <= 0.35 + 1e-9; dy += 0.025)
-      for (double dz = -0.2; dz <= 0.2 + 1e-9; dz += 0.025)
-        for (double dyaw = -0.3; dyaw <= 0.3 + 1e-9; dyaw += 0.15) m.reachable.push_back({dx, dy, dz, dyaw});
+  m.reachable = mc::test::box_step_candidates();
   m.validated = static_cast<int64_t>(m.reachable.size());
   const std::string path = "/tmp/mc_step_planner_udp_" + name + "_" + std::to_string(getpid()) + ".txt";
   m.save(path);

@@ -7,6 +7,7 @@
 #include <cmath>
 #include <random>
 
+#include "box_steps.hpp"
 #include "mc/steps/footstep_search.hpp"
 #include "mc/steps/terrain_family.hpp"
 #include "winding_number.hpp"
@@ -16,16 +17,9 @@ namespace {
 
 constexpr double kPi = 3.14159265358979323846;
 
-// The steps of a leg as a box: forward -0.1..0.35 m, sideways 0.15..0.35 m, up or down 0.2 m,
-// turning -0.3..0.3 rad, on the capability map's 0.025 m grid. It stands in for the capability
-// map (built by the stance IK) in the search's tests.
+// The box of test/support/box_steps.hpp in the search's tests.
 StepSet box_steps() {
-  std::vector<StepCandidate> c;
-  for (double dx = -0.1; dx <= 0.35 + 1e-9; dx += 0.025)
-    for (double dy = 0.15; dy <= 0.35 + 1e-9; dy += 0.025)
-      for (double dz = -0.2; dz <= 0.2 + 1e-9; dz += 0.025)
-        for (double dyaw = -0.3; dyaw <= 0.3 + 1e-9; dyaw += 0.15) c.push_back({dx, dy, dz, dyaw});
-  return StepSet(c, 0.025);
+  return StepSet(test::box_step_candidates(), 0.025);
 }
 
 StepSurface rect(int64_t id, double x0, double x1, double y0, double y1, double z, double pitch = 0) {
@@ -53,13 +47,7 @@ void validate(const FootstepPlan& plan, const std::vector<StepSurface>& surfaces
               const FootstepGoal& goal, const FootstepSearchParams& p) {
   ASSERT_EQ(plan.status, FootstepStatus::kOk) << plan.message;
   ASSERT_FALSE(plan.steps.empty());
-  const std::vector<StepCandidate> box = [] {
-    std::vector<StepCandidate> c;
-    for (double dx = -0.1; dx <= 0.35 + 1e-9; dx += 0.025)
-      for (double dy = 0.15; dy <= 0.35 + 1e-9; dy += 0.025)
-        for (double dyaw = -0.3; dyaw <= 0.3 + 1e-9; dyaw += 0.15) c.push_back({dx, dy, 0, dyaw});
-    return c;
-  }();
+  const std::vector<StepCandidate> box = test::box_step_candidates(false);  // (dx, dy, dyaw); dz below
   Pose feet[2] = {left, right};
   Foot last = other(plan.steps[0].foot);
   for (size_t k = 0; k < plan.steps.size(); ++k) {
