@@ -71,11 +71,23 @@ double DepthMultipliers::multiplier(double u, double v, double z) const {
 }
 
 void DepthMultipliers::make_dense() {
-  dense_.assign(bins_.size(), std::vector<float>(static_cast<size_t>(width_) * height_));
-  for (size_t b = 0; b < bins_.size(); ++b) {
+  const size_t n = static_cast<size_t>(width_) * height_, nb = bins_.size();
+  // One plane per bin and a copy of the last, so that bin b + 1 exists for every bin b.
+  dense_.assign((nb + 1) * n, 0.0f);
+  for (size_t b = 0; b < nb; ++b) {
     for (int v = 0; v < height_; ++v)
       for (int u = 0; u < width_; ++u)
-        dense_[b][static_cast<size_t>(v) * width_ + u] = static_cast<float>(multiplier(u, v, bins_[b]));
+        dense_[b * n + static_cast<size_t>(v) * width_ + u] = static_cast<float>(multiplier(u, v, bins_[b]));
+  }
+  std::copy_n(dense_.begin() + static_cast<std::ptrdiff_t>((nb - 1) * n), n,
+              dense_.begin() + static_cast<std::ptrdiff_t>(nb * n));
+  // Measured depth in mm to its bin and the weight of the next bin: the same clamping as
+  // multiplier() (below the first bin its value, beyond the last the last's).
+  bin_lo_.resize(nb);
+  bin_scale_.resize(nb);
+  for (size_t b = 0; b < nb; ++b) {
+    bin_lo_[b] = static_cast<float>(bins_[b]);
+    bin_scale_[b] = b + 1 < nb ? static_cast<float>(1.0 / (bins_[b + 1] - bins_[b])) : 0.0f;
   }
 }
 
@@ -84,22 +96,48 @@ void DepthMultipliers::apply(Image<float>& depth) const {
     throw std::invalid_argument("depth multipliers are for " + std::to_string(width_) + "x" + std::to_string(height_) +
                                 " images, not " + std::to_string(depth.width) + "x" + std::to_string(depth.height));
   const int nb = static_cast<int>(bins_.size());
-  for (size_t i = 0; i < depth.size(); ++i) {
-    const float z = depth.data[i];
-    if (z <= 0) continue;
-    int b = 0;
-    while (b + 1 < nb && bins_[b + 1] < z) ++b;
-    float m;
-    if (nb == 1 || z <= bins_[0]) {
-      m = dense_[0][i];
-    } else if (b + 1 >= nb) {
-      m = dense_[nb - 1][i];
-    } else {
-      const float t = static_cast<float>((z - bins_[b]) / (bins_[b + 1] - bins_[b]));
-      m = (1 - t) * dense_[b][i] + t * dense_[b + 1][i];
+  const size_t n = depth.size();
+  const float* lo = bin_lo_.data();
+  const float* scale = bin_scale_.data();
+  const float* dense = dense_.data();
+  float* z = depth.data.data();
+  // Blocks of pixels whose depths share a bin (most of them: depth varies slowly) take the
+  // vectorised loop; a block across bins takes the pixel-by-pixel one.
+  constexpr size_t kBlock = 16;
+  auto bin_of = [&](float zi) {
+    int bin = 0;
+    for (int k = 1; k + 1 < nb; ++k) bin += zi > lo[k];  // the bin below zi
+    return bin;
+  };
+  auto pixel = [&](size_t i) {
+    const float zi = z[i];
+    const int bin = bin_of(zi);
+    const float t = std::clamp((zi - lo[bin]) * scale[bin], 0.0f, 1.0f);
+    const float* m = dense + static_cast<size_t>(bin) * n + i;
+    z[i] = zi * (m[0] + t * (m[n] - m[0]));  // 0 stays 0
+  };
+  size_t i = 0;
+  for (; i + kBlock <= n; i += kBlock) {
+    float zmin = 1e30f, zmax = 0;  // over the returns (0, no return, stays 0 in any bin)
+    for (size_t k = 0; k < kBlock; ++k) {
+      const float zk = z[i + k];
+      zmin = std::min(zmin, zk > 0 ? zk : 1e30f), zmax = std::max(zmax, zk);
     }
-    depth.data[i] = z * m;
+    const int bin = bin_of(zmax);
+    if (bin != bin_of(zmin)) {
+      for (size_t k = 0; k < kBlock; ++k) pixel(i + k);
+      continue;
+    }
+    const float l = lo[bin], s = scale[bin];
+    const float* __restrict m0 = dense + static_cast<size_t>(bin) * n + i;
+    const float* __restrict m1 = m0 + n;
+    float* __restrict out = z + i;
+    for (size_t k = 0; k < kBlock; ++k) {
+      const float t = std::clamp((out[k] - l) * s, 0.0f, 1.0f);
+      out[k] *= m0[k] + t * (m1[k] - m0[k]);
+    }
   }
+  for (; i < n; ++i) pixel(i);
 }
 
 void DepthMultipliers::save(const std::string& path, const std::string& comment) const {

@@ -43,7 +43,8 @@ class DepthMultipliers {
   int width_ = 0, height_ = 0, cell_ = 8, nx_ = 0, ny_ = 0;
   std::vector<double> bins_;
   std::vector<double> values_;
-  std::vector<std::vector<float>> dense_;  // per bin, M interpolated at every pixel (for apply)
+  std::vector<float> dense_;               // M at every pixel, bin after bin (for apply)
+  std::vector<float> bin_lo_, bin_scale_;  // each bin's depth and 1 / its width (for apply)
   void make_dense();
   friend class MultiplierLearner;
 };
