@@ -5,6 +5,7 @@ A profile:
 
   description: what this profile runs
   environment: {NAME: value}          # optional, for every service
+  record_exclude: [CAMERA_DEPTH]      # optional: channels --record leaves out (of config/channels.yaml)
   services:                           # started in this order
     - name: model_publisher           # program name in supervisor, `mc logs NAME`
       command: model_publisher        # an executable of the build tree, or an absolute path
@@ -22,7 +23,7 @@ import sys
 import yaml
 
 SERVICE_KEYS = {"name", "command", "args", "environment", "autorestart"}
-PROFILE_KEYS = {"description", "environment", "services"}
+PROFILE_KEYS = {"description", "environment", "record_exclude", "services"}
 
 
 def fail(profile, message):
@@ -86,9 +87,15 @@ def main():
         logfile = os.path.join(a.logs, "mc-%Y%m%d-%H%M%S.lcmlog")
         # lcm-logger under watch: its failure (a full disk) is an ERROR on MC_STATUS (mc status)
         recorder = find_executable(a.build, "mc_recorder", a.profile)
-        programs.append(("lcm_logger", " ".join(shlex.quote(x) for x in
-                                                [recorder, "--name", "lcm_logger", "--lcm-url", a.lcm_url, logfile]),
-                         {}, True))
+        cmd = [recorder, "--name", "lcm_logger", "--lcm-url", a.lcm_url]
+        exclude = prof.get("record_exclude") or []
+        if exclude:
+            # every channel of config/channels.yaml but these, as lcm-logger's channel regex
+            known = yaml.safe_load(open(os.path.join(a.root, "config", "channels.yaml")))
+            if not isinstance(exclude, list) or any(c not in known for c in exclude):
+                fail(a.profile, f"record_exclude must list channels of config/channels.yaml, not {exclude}")
+            cmd += ["--channels", "^(" + "|".join(c for c in known if c not in exclude) + ")$"]
+        programs.append(("lcm_logger", " ".join(shlex.quote(x) for x in cmd + [logfile]), {}, True))
     names = set()
     for i, s in enumerate(services):
         where = f"services[{i}]"

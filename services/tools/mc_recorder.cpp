@@ -28,7 +28,7 @@ namespace {
 struct Args {
   mc::rt::ServiceOptions service;
   std::string file, channels;
-  double min_free_mb = 64;
+  double min_free_mb = 2048;
 };
 
 Args parse(int argc, char** argv) {
@@ -148,10 +148,15 @@ int main(int argc, char** argv) {
       }
       if (stopped) return;
       if (have_fs && megabytes(free_bytes) < a.min_free_mb) {
+        // Stop before the disk is full: a full disk stops every other process's logs and files.
+        kill(logger, SIGINT);
+        waitpid(logger, nullptr, 0);
+        stopped = true;
         std::snprintf(line, sizeof line,
-                      "recording %s: %.1f MB, only %.1f MB free on its disk (--min-free-mb %.0f): it stops when full",
+                      "recording stopped: %s holds %.1f MB and only %.1f MB are free on its disk (--min-free-mb "
+                      "%.0f): the disk is not filled",
                       a.file.c_str(), megabytes(size), megabytes(free_bytes), a.min_free_mb);
-        return svc.set_state(mc::rt::Service::State::kDegraded, line);
+        return svc.set_state(mc::rt::Service::State::kError, line);
       }
       std::snprintf(line, sizeof line, "recording %s: %.1f MB, %.0f MB free", a.file.c_str(), megabytes(size),
                     megabytes(free_bytes));

@@ -37,17 +37,31 @@ PY
 [ "$events" -ge 18 ] || fail "the log holds $events of the 20 images sent"
 pass "recorded $events of 20 images with an OK status"
 
-# A full disk: ERROR with lcm-logger's reason, and the size recorded.
+# Nearly full: the recording stops before the disk is full, an ERROR saying so, room left.
 mnt="$TMP/tiny"
 mkdir -p "$mnt"
-mount -t tmpfs -o size=1m tmpfs "$mnt" || fail "cannot mount a tmpfs"
+mount -t tmpfs -o size=8m tmpfs "$mnt" || fail "cannot mount a tmpfs"
 trap 'umount "$mnt" 2>/dev/null || true; cleanup' EXIT
-"$RECORDER" --lcm-url "$URL" --name rec_full "$mnt/full.lcmlog" >"$TMP/full.out" 2>&1 &
+"$RECORDER" --lcm-url "$URL" --name rec_floor --min-free-mb 4 "$mnt/floor.lcmlog" >"$TMP/floor.out" 2>&1 &
+PIDS+=($!)
+wait_for_line "$TMP/floor.out" "running on"
+"$LCM_PEER" send-depth "$URL" 20 5 >/dev/null  # 12 MB at 3 MB/s: the 4 MB floor is crossed within a second
+sleep 1.5
+line=$(status rec_floor)
+echo "$line" | grep -q " error .*recording stopped: .* only [0-9.]* MB are free .*--min-free-mb 4.*the disk is not filled" ||
+  fail "a nearly full disk does not stop the recording with an ERROR: $line"
+free_kb=$(df -k --output=avail "$mnt" | tail -1)
+[ "$free_kb" -ge 2048 ] || fail "the recording filled the disk: $free_kb kB left"
+pass "nearly full: $line ($free_kb kB left)"
+rm -f "$mnt/floor.lcmlog"
+
+# Full (no floor): ERROR with lcm-logger's reason, and the size recorded.
+umount "$mnt"
+mount -t tmpfs -o size=1m tmpfs "$mnt" || fail "cannot mount a tmpfs"
+"$RECORDER" --lcm-url "$URL" --name rec_full --min-free-mb 0 "$mnt/full.lcmlog" >"$TMP/full.out" 2>&1 &
 PIDS+=($!)
 wait_for_line "$TMP/full.out" "running on"
 sleep 0.5
-line=$(status rec_full)
-echo "$line" | grep -q " degraded .*only [0-9.]* MB free" || fail "a 1 MB disk is not reported as nearly full: $line"
 "$LCM_PEER" send-depth "$URL" 10 30 >/dev/null
 wait_for_line "$TMP/full.out" "No space left on device" 2
 line=$(status rec_full)
