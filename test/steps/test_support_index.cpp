@@ -97,5 +97,28 @@ TEST(SupportIndex, TheSoleFollowsATiltedSurfaceAndIsNotPlacedUnderAnother) {
   EXPECT_FALSE(index.has_support(0.75, 0.75, 0.0, -1, 0.5, foot, p)) << "under the lid, 0.75 m above";
 }
 
+// A sole on the ground before a step: its toe may not go under the tread's nose, nor come
+// within the clearance of its riser (the foot's box would touch the step's solid).
+TEST(SupportIndex, AToeStaysShortOfTheRiserByTheClearance) {
+  const StepSurface ground = polygon(1, {{-1, -1, 0}, {2, -1, 0}, {2, 1, 0}, {-1, 1, 0}});
+  const StepSurface tread = polygon(2, {{0.25, -0.5, 0.15}, {0.53, -0.5, 0.15}, {0.53, 0.5, 0.15}, {0.25, 0.5, 0.15}});
+  const double clearance = 0.005;
+  const SupportIndex index({ground, tread}, 0.3, 0.1, 1.0, clearance);
+  Footprint foot;
+  foot.length = 0.18, foot.width = 0.09, foot.margin = 0.01;
+  const double toe = 0.5 * foot.length + foot.margin;  // the footprint's half length, 0.1 m
+  Placement p;
+  // centres short of the riser (x = 0.25) by the toe, then by the clearance more
+  EXPECT_FALSE(index.has_support(0.25 - toe + 0.01, 0.0, 0.0, -0.1, 0.1, foot, p)) << "toe under the nose";
+  EXPECT_FALSE(index.has_support(0.25 - toe - clearance + 0.005, 0.0, 0.0, -0.1, 0.1, foot, p))
+      << "toe within the clearance";
+  ASSERT_TRUE(index.has_support(0.25 - toe - clearance - 0.005, 0.0, 0.0, -0.1, 0.1, foot, p));
+  EXPECT_EQ(p.surface_id, 1);
+  // turned 90 degrees, the sole's side is what approaches the riser
+  const double side = 0.5 * foot.width + foot.margin;
+  EXPECT_FALSE(index.has_support(0.25 - side - clearance + 0.005, 0.0, kPi / 2, -0.1, 0.1, foot, p));
+  EXPECT_TRUE(index.has_support(0.25 - side - clearance - 0.005, 0.0, kPi / 2, -0.1, 0.1, foot, p));
+}
+
 }  // namespace
 }  // namespace mc

@@ -17,8 +17,9 @@ std::string Footprint::check() const {
   return e.str();
 }
 
-SupportIndex::SupportIndex(const std::vector<StepSurface>& in, double max_tilt, double cell, double headroom)
-    : cell_(cell), headroom_(headroom) {
+SupportIndex::SupportIndex(const std::vector<StepSurface>& in, double max_tilt, double cell, double headroom,
+                           double clearance)
+    : cell_(cell), headroom_(headroom), clearance_(clearance) {
   const double cos_tilt = std::cos(max_tilt);
   double x0 = std::numeric_limits<double>::infinity(), y0 = x0, x1 = -x0, y1 = -x0;
   for (const StepSurface& s : in) {
@@ -231,12 +232,25 @@ bool SupportIndex::has_support(double x, double y, double cos_yaw, double sin_ya
     best_R.col(0) = ex, best_R.col(1) = ey, best_R.col(2) = n;
   }
   if (best < 0) return false;
-  // Not under another surface: a solid's top within `headroom` above the sole (the ground under
-  // a step of the scene, which perception never sees).
-  for (int s : grid_[static_cast<size_t>(j) * nx_ + i]) {
-    if (s == best) continue;
-    const double z = height(s, x, y);
-    if (z > best_z + 1e-3 && z <= best_z + headroom_ && inside(s, x, y)) return false;
+  // Not under another surface: a solid's top within `headroom` above the sole's centre or any
+  // corner of its footprint grown by the clearance (the ground under a step of the scene, which
+  // perception never sees; a toe under a tread's nose or against its riser).
+  auto under_another = [&](double px, double py) {
+    const int ci = static_cast<int>(std::floor((px - gx0_) / cell_)),
+              cj = static_cast<int>(std::floor((py - gy0_) / cell_));
+    if (ci < 0 || cj < 0 || ci >= nx_ || cj >= ny_) return false;
+    for (int s : grid_[static_cast<size_t>(cj) * nx_ + ci]) {
+      if (s == best) continue;
+      const double z = height(s, px, py);
+      if (z > best_z + 1e-3 && z <= best_z + headroom_ && inside(s, px, py)) return true;
+    }
+    return false;
+  };
+  if (under_another(x, y)) return false;
+  for (int c = 0; c < 4; ++c) {
+    const double ca = a + clearance_, cb = b + clearance_;
+    const Vec3 corner = ((c & 1) ? ca : -ca) * best_R.col(0) + ((c & 2) ? cb : -cb) * best_R.col(1);
+    if (under_another(x + corner.x(), y + corner.y())) return false;
   }
   out.sole.R = best_R;
   out.sole.p = Vec3(x, y, best_z);

@@ -38,7 +38,10 @@ class SupportIndex {
   SupportIndex() = default;
   // Surfaces with fewer than 3 points or tilted beyond `max_tilt` are left out (ignored()).
   // `headroom`: a sole under another surface less than this above it stands inside a solid.
-  SupportIndex(const std::vector<StepSurface>& surfaces, double max_tilt, double cell = 0.1, double headroom = 1.0);
+  // `clearance`: the footprint grown by this on each side stays out from under other surfaces (a
+  // toe short of a riser, not touching it).
+  SupportIndex(const std::vector<StepSurface>& surfaces, double max_tilt, double cell = 0.1, double headroom = 1.0,
+               double clearance = 0.005);
 
   bool empty() const { return surfaces_.empty(); }
   size_t size() const { return surfaces_.size(); }
@@ -79,7 +82,7 @@ class SupportIndex {
   };
   std::vector<Surface> surfaces_;
   std::vector<std::string> ignored_;
-  double cell_ = 0.1, headroom_ = 1.0, gx0_ = 0, gy0_ = 0;
+  double cell_ = 0.1, headroom_ = 1.0, clearance_ = 0.005, gx0_ = 0, gy0_ = 0;
   int nx_ = 0, ny_ = 0;
   std::vector<std::vector<int>> grid_;  // surfaces whose box meets the cell
 };
