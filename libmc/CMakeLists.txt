@@ -21,7 +21,7 @@ target_link_libraries(mc_force PUBLIC mc_model mc_qp)
 
 # FCL stays inside this library (its headers are slow to compile and drag in Eigen variants).
 find_package(fcl 0.7 REQUIRED)
-add_library(mc_collision src/collision/collision_checker.cpp)
+add_library(mc_collision src/collision/collision_checker.cpp src/collision/support_solid.cpp)
 target_include_directories(mc_collision PUBLIC include)
 target_link_libraries(mc_collision PUBLIC mc_model PRIVATE fcl)
 
@@ -46,7 +46,7 @@ target_link_libraries(mc_plan PUBLIC mc_stance mc_cbirrt)
 
 # Footstep planning (Sec. III): the steps of the capability map, has_support(), Alg. 2.
 add_library(mc_steps src/steps/step_set.cpp src/steps/support_index.cpp src/steps/footstep_search.cpp
-  src/steps/capability_map.cpp src/steps/terrain_family.cpp)
+  src/steps/capability_map.cpp src/steps/terrain_family.cpp src/steps/subgoal.cpp)
 target_include_directories(mc_steps PUBLIC include)
 target_link_libraries(mc_steps PUBLIC mc_stance Threads::Threads)
 
@@ -69,7 +69,7 @@ add_library(mc_perception src/perception/camera.cpp src/perception/depth_rendere
   src/perception/region_growing.cpp src/perception/surface_boundary.cpp src/perception/surface_segmenter.cpp
   src/perception/segmentation_metrics.cpp src/perception/surface_map.cpp
   src/perception/map_alignment.cpp src/perception/obstacle_grid.cpp
-  src/perception/depth_calibration.cpp)
+  src/perception/depth_calibration.cpp src/perception/self_filter.cpp)
 target_include_directories(mc_perception PUBLIC include)
 target_include_directories(mc_perception SYSTEM PRIVATE ${OPENCV_INCLUDE_DIR})
 target_link_libraries(mc_perception PUBLIC mc_model PRIVATE ${OPENCV_IMGPROC_LIBRARY} ${OPENCV_CORE_LIBRARY})

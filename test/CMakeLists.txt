@@ -107,7 +107,7 @@ target_compile_definitions(test_libmc_stance PRIVATE MC_CONFIG_DIR="${MC_CONFIG_
 target_compile_definitions(test_libmc_stance PRIVATE MC_CONFIG_DIR="${MC_CONFIG_DIR}")
 gtest_discover_tests(test_libmc_stance DISCOVERY_MODE PRE_TEST)
 
-add_executable(test_libmc_collision libmc/test_collision.cpp)
+add_executable(test_libmc_collision libmc/test_collision.cpp libmc/test_support_solid.cpp)
 target_link_libraries(test_libmc_collision PRIVATE mc_collision GTest::gtest_main)
 target_compile_definitions(test_libmc_collision PRIVATE MC_CONFIG_DIR="${MC_CONFIG_DIR}")
 gtest_discover_tests(test_libmc_collision DISCOVERY_MODE PRE_TEST)
@@ -208,7 +208,8 @@ add_library(mc_pcl_plane_baseline STATIC support/pcl_plane_baseline.cpp)
 target_include_directories(mc_pcl_plane_baseline PUBLIC support)
 target_link_libraries(mc_pcl_plane_baseline PUBLIC mc_perception Eigen3::Eigen PRIVATE pcl_common pcl_features pcl_segmentation)
 add_executable(test_perception perception/test_depth_rendering.cpp perception/test_segmentation_stages.cpp
-  perception/test_perception_scenes.cpp perception/test_surface_map.cpp perception/test_obstacle_grid.cpp)
+  perception/test_perception_scenes.cpp perception/test_surface_map.cpp perception/test_obstacle_grid.cpp
+  perception/test_self_filter.cpp)
 target_link_libraries(test_perception PRIVATE mc_perception_scene GTest::gtest_main)
 target_compile_definitions(test_perception PRIVATE MC_CONFIG_DIR="${MC_CONFIG_DIR}")
 gtest_discover_tests(test_perception DISCOVERY_MODE PRE_TEST)
@@ -230,7 +231,8 @@ target_compile_definitions(test_pcl_baseline PRIVATE MC_CONFIG_DIR="${MC_CONFIG_
 gtest_discover_tests(test_pcl_baseline DISCOVERY_MODE PRE_TEST)
 
 # Footstep planning (Sec. III)
-add_executable(test_steps steps/test_footstep_search.cpp steps/test_capability_map.cpp steps/test_support_index.cpp)
+add_executable(test_steps steps/test_footstep_search.cpp steps/test_capability_map.cpp steps/test_support_index.cpp
+  steps/test_subgoal.cpp)
 target_link_libraries(test_steps PRIVATE mc_steps GTest::gtest_main)
 target_compile_definitions(test_steps PRIVATE MC_CONFIG_DIR="${MC_CONFIG_DIR}")
 target_include_directories(test_steps PRIVATE support)
@@ -243,3 +245,4 @@ target_compile_definitions(test_step_planner_udp PRIVATE MC_CONFIG_DIR="${MC_CON
   MC_MODEL_PUBLISHER="$<TARGET_FILE:model_publisher>" MC_CONTACT_PLANNER="$<TARGET_FILE:contact_planner>")
 add_dependencies(test_step_planner_udp bullet_sim step_planner model_publisher contact_planner)
 gtest_discover_tests(test_step_planner_udp DISCOVERY_MODE PRE_TEST TEST_PREFIX udp. PROPERTIES TIMEOUT 120)
+

@@ -18,6 +18,7 @@
 #include "mc/model/kinematics.hpp"
 #include "mc/model/urdf_loader.hpp"
 #include "mc/perception/robot_primitives.hpp"
+#include "mc/perception/self_filter.hpp"
 #include "mc/perception/surface_segmenter.hpp"
 #include "mc/robot_model_t.hpp"
 #include "mc/robot_state_t.hpp"
@@ -34,6 +35,8 @@ mc::rt::ConfigSchema schema() {
   s.add("queue", std::string("latest"), "latest (drop frames while busy) or all (every frame, in order)");
   s.add("max_queue", int64_t{64}, "frames held at most with queue: all (the oldest is dropped)", 1.0, 10000.0);
   s.add("max_state_age", 0.05, "[s] the self filter uses the robot's state within this of the image time", 0.0);
+  s.add("self_filter.padding", 0.03, "[m] the robot's shapes inflated by this are taken out of the images", 0.0, 0.5);
+  s.add("self_filter.dilate", int64_t{2}, "[px] and the pixels this close to them", 0.0, 50.0);
   s.add("max_camera_speed", 3.0, "[m/s] a camera pose moving faster between frames jumped: the frame is skipped", 0.01);
   s.add("max_camera_turn_rate", 6.0, "[rad/s] likewise for its rotation", 0.01);
   s.add("segmentation.normal_window", int64_t{7}, "[px] box of the normals' means (odd)", 3.0, 31.0);
@@ -72,8 +75,10 @@ class Mapper {
  public:
   Mapper(mc::SegmentationParams seg, mc::SurfaceMapParams map, mc::ObstacleGridParams grid, bool obstacles,
          int obstacles_every, int publish_every, mc::DepthMultipliers multipliers, double max_speed,
-         double max_turn_rate)
+         double max_turn_rate, mc::SelfFilterParams self, double self_padding)
       : segmenter_(seg),
+        self_(self),
+        self_padding_(self_padding),
         map_(map),
         grid_(grid),
         obstacles_(obstacles),
@@ -133,6 +138,7 @@ class Mapper {
                       std::to_string(cam.height) + ": not undistorted";
       }
     }
+    self_filter(job, cam, world_T_camera, m.depth_unit, out);
     try {
       segmenter_.segment(cam, depth_.data(), m.depth_unit, world_T_camera.R.transpose() * mc::Vec3::UnitZ(), mult,
                          surfaces_);
@@ -153,9 +159,26 @@ class Mapper {
   }
 
   const mc::MapUpdate& last_update() const { return last_update_; }
+  int64_t self_pixels() const { return self_pixels_; }
   size_t map_size() const { return map_.surfaces().size(); }
 
  private:
+  // The robot's own body out of the image (self_filter.hpp), at the state nearest the image.
+  void self_filter(const Job& job, const mc::PinholeCamera& cam, const mc::Pose& world_T_camera, double depth_unit,
+                   Output& out) {
+    if (!job.model || !job.state) return;
+    try {
+      if (const std::string err = mc::convert::check_joints(*job.model, *job.state); !err.empty())
+        throw std::invalid_argument(err);
+      mc::Data data(*job.model);
+      mc::forward_kinematics(*job.model, data, mc::convert::to_state(*job.model, *job.state).config);
+      mc::robot_primitives(*job.model, data, 0, self_padding_, self_shapes_);
+      self_pixels_ = self_.apply(cam, world_T_camera, self_shapes_, depth_unit, depth_.data());
+    } catch (const std::exception& e) {
+      out.problem = std::string("self filter off for this frame: ") + e.what();
+    }
+  }
+
   void insert_obstacles(const Job& job, const mc::Pose& world_T_camera, const std::vector<mc::MapSurface>& world,
                         Output& out) {
     // The self filter: the robot's links at the state nearest the image.
@@ -187,6 +210,10 @@ class Mapper {
   }
 
   mc::SurfaceSegmenter segmenter_;
+  mc::SelfFilter self_;
+  std::vector<mc::RenderPrimitive> self_shapes_;
+  double self_padding_ = 0.03;
+  int64_t self_pixels_ = 0;
   mc::SurfaceMap map_;
   mc::ObstacleGrid grid_;
   bool obstacles_;
@@ -337,10 +364,13 @@ int main(int argc, char** argv) {
         } else {
           svc.log().warn("no depth multipliers: depth is not undistorted (scripts/mc calibrate makes them)");
         }
+        mc::SelfFilterParams self_params;
+        self_params.dilate = static_cast<int>(c.get<int64_t>("self_filter.dilate"));
         Mapper mapper(seg, map, grid, c.get<bool>("obstacles.enabled"),
                       static_cast<int>(c.get<int64_t>("obstacles.every")),
                       static_cast<int>(c.get<int64_t>("obstacles.publish_every")), std::move(multipliers),
-                      c.get<double>("max_camera_speed"), c.get<double>("max_camera_turn_rate"));
+                      c.get<double>("max_camera_speed"), c.get<double>("max_camera_turn_rate"), self_params,
+                      c.get<double>("self_filter.padding"));
         Worker worker(mapper, queue == "all", static_cast<size_t>(c.get<int64_t>("max_queue")));
 
         std::shared_ptr<const mc::Model> model;

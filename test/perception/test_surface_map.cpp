@@ -70,6 +70,39 @@ TEST(SurfaceMap, FusesTwoHalvesOfASurfaceIntoOne) {
   EXPECT_NEAR((map.world_surfaces()[0].centroid - Vec3(0.7, 0, 0.2)).norm(), 0, 1e-6);
 }
 
+// The robot's own leg splits the floor in the image: both pieces are the one floor. Pieces seen
+// apart and then together become one surface with the older id; two stones at one height that
+// do not overlap stay two.
+TEST(SurfaceMap, PiecesOfOneSurfaceAreOneAndSeparateStonesStayApart) {
+  const Pose p = camera_at(0, 0);
+  {
+    SurfaceMap map;
+    map.update({rectangle(0.5, 2.0, -1.0, 1.0, 0.0, p, false)}, p, 0);
+    const MapUpdate u = map.update(
+        {rectangle(0.5, 2.0, -1.0, -0.1, 0.0, p, false), rectangle(0.5, 2.0, 0.1, 1.0, 0.0, p, false)}, p, 1);
+    EXPECT_EQ(u.added, 0);
+    EXPECT_EQ(u.fused, 2);
+    EXPECT_EQ(map.surfaces().size(), 1u);
+  }
+  {
+    SurfaceMap map;
+    map.update({rectangle(0.5, 1.2, -1.0, -0.1, 0.0, p, false)}, p, 0);
+    map.update({rectangle(1.5, 2.0, 0.1, 1.0, 0.0, p, false)}, p, 1);
+    ASSERT_EQ(map.surfaces().size(), 2u) << "apart so far";
+    const MapUpdate u = map.update({rectangle(0.5, 2.0, -1.0, 1.0, 0.0, p, false)}, p, 2);
+    EXPECT_EQ(u.merged, 1);
+    ASSERT_EQ(map.surfaces().size(), 1u);
+    EXPECT_EQ(map.surfaces()[0].id, 1);
+    EXPECT_NEAR(map.world_surfaces()[0].area, 1.5 * 2.0, 0.05);
+  }
+  {
+    SurfaceMap map;
+    map.update({rectangle(0.5, 0.8, -0.15, 0.15, 0.1, p), rectangle(1.0, 1.3, -0.15, 0.15, 0.1, p)}, p, 0);
+    map.update({rectangle(0.5, 0.8, -0.15, 0.15, 0.1, p), rectangle(1.0, 1.3, -0.15, 0.15, 0.1, p)}, p, 1);
+    EXPECT_EQ(map.surfaces().size(), 2u);
+  }
+}
+
 TEST(SurfaceMap, OnePlaneSeenInPartCorrectsOnlyHeightAndTilt) {
   SurfaceMap map;
   const Pose p0 = camera_at(0, 0);

@@ -95,7 +95,7 @@ ChainValidity::ChainValidity(const Model& model, const std::vector<Contact>& con
     : model_(model), contacts_(contacts), checker_(checker), tolerance_(stability_tolerance), data_(model) {
   if (checker_) {
     for (const auto& c : contacts_)
-      for (int o : checker_->contact_surfaces(c.pose.p, c.type == Contact::Type::kUnilateral))
+      for (int o : checker_->contact_surfaces(c.pose, c.type == Contact::Type::kUnilateral))
         allowed_.emplace_back(model.frames[model.frame(c.end_effector)].body, o);
   }
 }
@@ -111,7 +111,7 @@ void ChainValidity::allow_free(const std::vector<Contact>& contacts, double dept
       if (it == free_feet_.end()) it = free_feet_.insert(free_feet_.end(), FreeFoot{body, frame, {}, {}});
       it->contacts.push_back(c.pose.p);
       if (checker_)
-        for (int o : checker_->contact_surfaces(c.pose.p, true)) it->surfaces.push_back(o);
+        for (int o : checker_->contact_surfaces(c.pose, true)) it->surfaces.push_back(o);
     } else if (checker_) {
       for (int o : checker_->contact_surfaces(c.pose.p, false)) allowed_.emplace_back(body, o);
     }

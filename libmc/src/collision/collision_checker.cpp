@@ -1,5 +1,7 @@
 #include "mc/collision/collision_checker.hpp"
 
+#include <algorithm>
+
 #include <fcl/narrowphase/collision.h>
 #include <fcl/narrowphase/distance.h>
 
@@ -181,6 +183,19 @@ std::string CollisionChecker::describe(const CollisionDistance& p) const {
   char buf[200];
   std::snprintf(buf, sizeof(buf), "%s - %s at %.4f m", a.c_str(), b.c_str(), p.distance);
   return buf;
+}
+
+std::vector<int> CollisionChecker::contact_surfaces(const Pose& contact, bool unilateral) const {
+  std::vector<int> out = contact_surfaces(contact.p, unilateral);
+  if (!unilateral || (sole_min_.array() >= sole_max_.array()).any()) return out;
+  for (int c = 0; c < 4; ++c) {
+    const Vec3 corner = contact.p + contact.R * Vec3((c & 1) ? sole_max_.x() : sole_min_.x(),
+                                                     (c & 2) ? sole_max_.y() : sole_min_.y(), 0.0);
+    for (int o : contact_surfaces(corner, true))
+      if (std::find(out.begin(), out.end(), o) == out.end()) out.push_back(o);
+  }
+  std::sort(out.begin(), out.end());
+  return out;
 }
 
 }  // namespace mc

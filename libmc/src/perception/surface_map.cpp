@@ -262,6 +262,13 @@ MapUpdate SurfaceMap::update(const std::vector<Surface>& surfaces, const Pose& w
       ++up.fused;
       continue;
     }
+    // A second piece of a matched surface (an occluder, the robot's own leg, splits the floor in
+    // the image): fused into the surface it overlaps, not added as another.
+    if (const int m = overlapping(obs[o]); m >= 0) {
+      fuse(surfaces_[static_cast<size_t>(m)], obs[o], up.observed_directions == 6, utime);
+      ++up.fused;
+      continue;
+    }
     MapSurface m;
     m.id = next_id_++;
     m.centroid = obs[o].centroid;
@@ -273,7 +280,66 @@ MapUpdate SurfaceMap::update(const std::vector<Surface>& surfaces, const Pose& w
     surfaces_.push_back(std::move(m));
     ++up.added;
   }
+  up.merged = merge_overlapping();
   return up;
+}
+
+int SurfaceMap::overlapping(const Observation& o) const {
+  const double cos_angle = std::cos(params_.match_angle);
+  int best = -1;
+  double best_d = 0;
+  for (size_t m = 0; m < surfaces_.size(); ++m) {
+    const MapSurface& s = surfaces_[m];
+    if (o.normal.dot(s.normal) < cos_angle) continue;
+    if (std::fabs(s.normal.dot(o.centroid - s.centroid)) > params_.match_offset) continue;
+    if (std::fabs(o.normal.dot(s.centroid - o.centroid)) > params_.match_offset) continue;
+    const double d = (o.centroid - s.centroid).norm();
+    if ((best < 0 || d < best_d) && overlap(s, o, d)) best = static_cast<int>(m), best_d = d;
+  }
+  return best;
+}
+
+int SurfaceMap::merge_overlapping() {
+  // Map surfaces that grew into each other (pieces of one surface seen apart, then together):
+  // one surface with the older id, its boundary from both.
+  int merged = 0;
+  for (size_t i = 0; i < surfaces_.size(); ++i) {
+    for (size_t j = i + 1; j < surfaces_.size();) {
+      MapSurface& a = surfaces_[i];
+      const MapSurface& b = surfaces_[j];
+      Observation o;
+      o.centroid = b.centroid, o.normal = b.normal, o.points = b.boundary, o.complete = b.complete;
+      o.radius = radius(b.boundary, b.centroid);
+      const double cos_angle = std::cos(params_.match_angle);
+      const bool same_plane = a.normal.dot(b.normal) >= cos_angle &&
+                              std::fabs(a.normal.dot(b.centroid - a.centroid)) <= params_.match_offset &&
+                              std::fabs(b.normal.dot(a.centroid - b.centroid)) <= params_.match_offset;
+      if (!same_plane || !overlap(a, o, (a.centroid - b.centroid).norm())) {
+        ++j;
+        continue;
+      }
+      std::vector<Vec3> points = a.boundary;
+      points.insert(points.end(), b.boundary.begin(), b.boundary.end());
+      if (b.complete && !a.complete) a.centroid = b.centroid;
+      if (!a.complete && !b.complete) {
+        double area_a, area_b;
+        Vec3 ca, cb;
+        polygon_area(a.boundary, a.normal, area_a, ca);
+        polygon_area(b.boundary, b.normal, area_b, cb);
+        if (area_a + area_b > 0) a.centroid = (area_a * ca + area_b * cb) / (area_a + area_b);
+      }
+      a.normal = (a.observations * a.normal + b.observations * b.normal).normalized();
+      a.complete = a.complete || b.complete;
+      a.observations += b.observations;
+      a.last_seen_utime = std::max(a.last_seen_utime, b.last_seen_utime);
+      if (b.id < a.id) a.id = b.id;
+      rebuild_boundary(a, points);
+      surfaces_.erase(surfaces_.begin() + static_cast<std::ptrdiff_t>(j));
+      ++merged;
+      j = i + 1;  // a's boundary grew: look at the others again
+    }
+  }
+  return merged;
 }
 
 std::vector<MapSurface> SurfaceMap::world_surfaces() const {

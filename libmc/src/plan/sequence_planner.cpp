@@ -151,7 +151,7 @@ SequencePlan plan_all_transitions(const Model& model, CollisionChecker* checker,
   if (checker) {  // a contact must touch the environment: a sole its surface, a hand its rail
     for (const auto& set : sequence)
       for (const auto& c : set) {
-        if (!checker->contact_surfaces(c.pose.p, c.type == Contact::Type::kUnilateral).empty()) continue;
+        if (!checker->contact_surfaces(c.pose, c.type == Contact::Type::kUnilateral).empty()) continue;
         char at[64];
         std::snprintf(at, sizeof(at), "(%.3f, %.3f, %.3f)", c.pose.p.x(), c.pose.p.y(), c.pose.p.z());
         plan.message =

@@ -209,7 +209,7 @@ StanceResult StanceSolver::solve(const std::vector<Contact>& contacts, const Com
   if (collision_) {  // feet touch their supports, hands their rails
     std::vector<std::pair<int, int>> allowed;
     for (size_t i = 0; i < contacts.size(); ++i) {
-      for (int o : collision_->contact_surfaces(contacts[i].pose.p, contacts[i].type == Contact::Type::kUnilateral))
+      for (int o : collision_->contact_surfaces(contacts[i].pose, contacts[i].type == Contact::Type::kUnilateral))
         allowed.emplace_back(model_.frames[frames_[i]].body, o);
     }
     collision_->set_allowed(allowed);

@@ -52,6 +52,13 @@ class CollisionChecker {
   std::vector<int> contact_surfaces(const Vec3& point, bool unilateral) const {
     return obstacles_near(point, unilateral ? surface_tolerance_ : grasp_tolerance_);
   }
+  // The same for a contact frame: a sole holds on what is near its centre or any corner of the
+  // sole's rectangle (set_sole_rectangle: the foot's own, not a stance's CoP bounds), so a sole
+  // whose centre is just off a surface's edge still stands on it; a grasp on what is near its point.
+  std::vector<int> contact_surfaces(const Pose& contact, bool unilateral) const;
+  void set_sole_rectangle(const Eigen::Vector2d& rect_min, const Eigen::Vector2d& rect_max) {
+    sole_min_ = rect_min, sole_max_ = rect_max;
+  }
   void set_contact_tolerances(double surface, double grasp) {
     surface_tolerance_ = surface;
     grasp_tolerance_ = grasp;
@@ -75,7 +82,8 @@ class CollisionChecker {
   bool allowed(int shape, int obstacle) const;
 
   const Model& model_;
-  double surface_tolerance_ = 0.005, grasp_tolerance_ = 0.05;  // [m]
+  double surface_tolerance_ = 0.005, grasp_tolerance_ = 0.05;                                // [m]
+  Eigen::Vector2d sole_min_ = Eigen::Vector2d::Zero(), sole_max_ = Eigen::Vector2d::Zero();  // [m] none: the centre
   std::vector<Obstacle> obstacles_;
   std::unique_ptr<Fcl> fcl_;
   std::vector<std::pair<int, int>> self_pairs_;

@@ -3,7 +3,8 @@
 // the camera's motion since (from the frames' poses), matched to the map by centroid proximity,
 // and, with at least three matches, aligned by the rigid transform that best maps them onto the
 // map's (map_alignment.hpp: centroids of whole views, planes and normals of all), matching again
-// until the matches no longer change. Matched or overlapping surfaces are fused: centroid and
+// until the matches no longer change. Matched or overlapping surfaces are fused (also a second
+// piece of a matched one, and map surfaces that grew into each other in one plane): centroid and
 // normal by a 1/5 low-pass, boundaries by angular bins about the centroid keeping the farthest
 // point per bin (a surface already seen whole takes boundary points only from frames aligned in
 // all six directions: a frame that kept part of its pose prediction would smear the edges out);
@@ -46,6 +47,7 @@ struct MapSurface {
 
 struct MapUpdate {
   int observed = 0, matched = 0, fused = 0, added = 0;
+  int merged = 0;               // map surfaces merged into another (pieces of one surface)
   int iterations = 0;           // match-align rounds
   bool aligned = false;         // the frame was aligned to the map (else the camera pose was trusted)
   int observed_directions = 0;  // of the 6 of the pose the matches constrained (map_alignment.hpp)
@@ -81,6 +83,8 @@ class SurfaceMap {
   };
   bool overlap(const MapSurface& m, const Observation& o, double centroid_distance) const;
   std::vector<int> match(const std::vector<Observation>& obs) const;
+  int overlapping(const Observation& o) const;  // the nearest map surface it overlaps in one plane, or -1
+  int merge_overlapping();                      // returns how many were merged away
   void fuse(MapSurface& m, const Observation& o, bool pose_observed, int64_t utime);
   void rebuild_boundary(MapSurface& m, const std::vector<Vec3>& points) const;
 

@@ -1,0 +1,46 @@
+#include "mc/perception/self_filter.hpp"
+
+#include <algorithm>
+
+namespace mc {
+
+int SelfFilter::apply(const PinholeCamera& cam, const Pose& world_T_optical, const std::vector<RenderPrimitive>& robot,
+                      double depth_unit, uint16_t* depth) {
+  if (robot.empty()) return 0;
+  renderer_.render(cam, world_T_optical, robot, view_);
+  const int w = cam.width, h = cam.height;
+  const size_t n = static_cast<size_t>(w) * h;
+  mask_.assign(n, 0);
+  const float unit = static_cast<float>(depth_unit);
+  bool any = false;
+  for (size_t i = 0; i < n; ++i) {
+    const float body = view_.depth[i];
+    // At or behind the inflated body: the robot itself, or hidden by it. Its pixels without a
+    // return belong to the silhouette too (the mask grows from them below).
+    if (body > 0 && (depth[i] == 0 || depth[i] * unit >= body)) mask_[i] = 1, any |= depth[i] != 0;
+  }
+  if (!any) return 0;
+  // Grow the mask by `dilate` pixels: rows, then columns (a square neighbourhood).
+  const int r = params_.dilate;
+  grown_.assign(n, 0);
+  for (int v = 0; v < h; ++v) {
+    const uint8_t* m = mask_.data() + static_cast<size_t>(v) * w;
+    uint8_t* g = grown_.data() + static_cast<size_t>(v) * w;
+    for (int u = 0; u < w; ++u)
+      if (m[u])
+        for (int k = std::max(0, u - r); k <= std::min(w - 1, u + r); ++k) g[k] = 1;
+  }
+  int removed = 0;
+  for (int u = 0; u < w; ++u)
+    for (int v = 0; v < h; ++v) {
+      if (!grown_[static_cast<size_t>(v) * w + u]) continue;
+      for (int k = std::max(0, v - r); k <= std::min(h - 1, v + r); ++k) {
+        uint16_t& d = depth[static_cast<size_t>(k) * w + u];
+        removed += d != 0;
+        d = 0;
+      }
+    }
+  return removed;
+}
+
+}  // namespace mc
