@@ -7,11 +7,13 @@ ROBOT_COMMAND:        {type: mc.joint_command_t,        publishers: [whole_body_
 CAMERA_DEPTH:         {type: mc.depth_image_t,          publishers: [camera_sim]}
 SURFACE_MAP:          {type: mc.surface_map_t,          publishers: [surface_mapper]}
 OBSTACLE_MAP:         {type: mc.obstacle_map_t,         publishers: [surface_mapper]}
-FOOTSTEP_REQUEST:     {type: mc.footstep_request_t,     publishers: [operator]}
+FOOTSTEP_REQUEST:     {type: mc.footstep_request_t,     publishers: [operator, mission]}
 FOOTSTEP_PLAN:        {type: mc.footstep_plan_t,        publishers: [step_planner]}
-CONTACT_PLAN_REQUEST: {type: mc.contact_plan_request_t, publishers: [operator, whole_body_ctrl]}
+CONTACT_PLAN_REQUEST: {type: mc.contact_plan_request_t, publishers: [operator, whole_body_ctrl, mission]}
 WHOLE_BODY_PLAN:      {type: mc.whole_body_plan_t,      publishers: [contact_planner]}
 CONTROLLER_STATUS:    {type: mc.controller_status_t,    publishers: [whole_body_ctrl]}
 SIM_COMMAND:          {type: mc.sim_command_t,          publishers: [operator, whole_body_ctrl]}
 SCENE:                {type: mc.scene_t,                publishers: [bullet_sim]}
+MISSION_GOAL:         {type: mc.mission_goal_t,         publishers: [operator]}
+MISSION_STATUS:       {type: mc.mission_status_t,       publishers: [mission]}
 MC_STATUS:            {type: mc.service_status_t,       publishers: ["*"]}

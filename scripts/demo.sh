@@ -5,6 +5,13 @@
 # scene's task file, let the controller execute it (minutes of motion: the plan is quasi-static),
 # stop, and write the report (planned versus executed CoM, contact forces, torques against their
 # limits) under out/demo.
+#   --e2e       Fig. 1 end to end instead (config/launch/e2e.yaml): the building stairs 1 m ahead,
+#               camera_sim, surface_mapper, step_planner and contact_planner on the perceived
+#               surfaces (the handrail from the scene as a known affordance), whole_body_ctrl and
+#               the mission, given the goal stance of the scene's task file (on the landing) that
+#               the robot has not seen yet. Not yet reliable (issue 16).
+#   --lockstep  the simulator steps once per controller command, as fast as the machine allows
+#               (for a machine too slow for real time; bullet_sim says so on MC_STATUS)
 set -euo pipefail
 ROOT=$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)
 MC="$ROOT/scripts/mc"
@@ -13,21 +20,23 @@ LOGS=${MC_LOG_DIR:-$ROOT/logs}
 OUT="$ROOT/out/demo"
 mkdir -p "$OUT" "$LOGS"
 
-# --lockstep: the simulator steps once per controller command, as fast as the machine allows (for
-# a machine too slow for real time; bullet_sim says so on MC_STATUS)
-profile=demo
-case "${1:-}" in
-  --lockstep)
-    STATE=${MC_STATE_DIR:-$ROOT/.mc}
-    mkdir -p "$STATE"
-    sed "s|^mode: .*|mode: lockstep|; s|\.\./|$ROOT/config/|g" "$ROOT/config/services/bullet_sim.yaml" >"$STATE/bullet_sim_lockstep.yaml"
-    sed "s|config/services/bullet_sim.yaml|$STATE/bullet_sim_lockstep.yaml|" "$ROOT/config/launch/demo.yaml" >"$STATE/demo_lockstep.yaml"
-    profile="$STATE/demo_lockstep.yaml"
-    echo "mc: the demo in lockstep: the simulation steps with the controller, not with the wall clock" ;;
-  "") ;;
-  *) echo "mc: error: demo: unknown option $1 (--lockstep)" >&2; exit 2 ;;
-esac
-
+scripted=1 lockstep=0
+for arg in "$@"; do
+  case "$arg" in
+    --lockstep) lockstep=1 ;;
+    --e2e) scripted=0 ;;
+    *) echo "mc: error: demo: unknown option $arg (--lockstep, --e2e)" >&2; exit 2 ;;
+  esac
+done
+if [ "$scripted" = 1 ]; then profile=demo sim_config=bullet_sim.yaml; else profile=e2e sim_config=bullet_sim_approach.yaml; fi
+if [ "$lockstep" = 1 ]; then
+  STATE=${MC_STATE_DIR:-$ROOT/.mc}
+  mkdir -p "$STATE"
+  sed "s|^mode: .*|mode: lockstep|; s|\.\./|$ROOT/config/|g" "$ROOT/config/services/$sim_config" >"$STATE/${profile}_sim_lockstep.yaml"
+  sed "s|config/services/$sim_config|$STATE/${profile}_sim_lockstep.yaml|" "$ROOT/config/launch/$profile.yaml" >"$STATE/${profile}_lockstep.yaml"
+  profile="$STATE/${profile}_lockstep.yaml"
+  echo "mc: the demo in lockstep: the simulation steps with the controller, not with the wall clock"
+fi
 before=$(ls "$LOGS"/*.lcmlog 2>/dev/null || true)
 "$MC" up "$profile" --record
 trap '"$MC" down >/dev/null 2>&1 || true' EXIT
@@ -35,10 +44,18 @@ sleep 2
 # the simulation ran before the controller was up: start the robot again from the scene, balanced
 "$BUILD/services/tools/mc_tool" reset
 sleep 1
+if [ "$scripted" = 0 ]; then
+  # the goal stance of the scene's task file
+  scene=$(sed -n 's|^scene: \.\./scenes/\(.*\)\.yaml.*|\1|p' "$ROOT/config/services/$sim_config")
+  goal=$(python3 -c "import yaml,sys; g=yaml.safe_load(open(sys.argv[1]))['goal']; p=g['position']; print(f\"{p[0]},{p[1]},{p[2]},{g.get('yaw',0)}\")" "$ROOT/config/tasks/$scene.yaml")
+  echo "mc: the goal: a stance at $goal (x, y, z, yaw) on $scene; the robot has not seen it yet"
+  "$BUILD/services/tools/mc_tool" go --goal "$goal" --timeout "${MC_DEMO_TIMEOUT:-1800}" | tee "$OUT/mission.txt" ||
+    echo "mc: the mission did not reach the goal (the reason is above and in $OUT/mission.txt)" >&2
+else
 "$BUILD/services/tools/mc_tool" plan --timeout 120 | tee "$OUT/plan.txt" || { echo "mc: the plan request failed" >&2; exit 1; }
 # follow the execution until the controller is done, holds, or went back to plain balancing
 sleep 3
-if [ "$profile" = demo ]; then
+if [ "$lockstep" = 0 ]; then
   sim=$("$BUILD/services/tools/mc_tool" status --timeout 6 | grep '^bullet_sim' || true)
   case "$sim" in
     *"slower than real time"*)
@@ -57,6 +74,7 @@ while :; do
   echo "mc: climbing... ${line:-(no status)}" | cut -c 1-150
   sleep 15
 done
+fi
 sleep "${MC_DEMO_SECONDS:-2}"
 MC_STATUS_WAIT=2 "$MC" status | tee "$OUT/status.txt"
 "$MC" down

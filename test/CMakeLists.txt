@@ -246,3 +246,15 @@ target_compile_definitions(test_step_planner_udp PRIVATE MC_CONFIG_DIR="${MC_CON
 add_dependencies(test_step_planner_udp bullet_sim step_planner model_publisher contact_planner)
 gtest_discover_tests(test_step_planner_udp DISCOVERY_MODE PRE_TEST TEST_PREFIX udp. PROPERTIES TIMEOUT 120)
 
+# Fig. 1 end to end: eight processes over UDP in lockstep on a short course.
+add_executable(test_e2e_udp integration/test_e2e_udp.cpp)
+target_link_libraries(test_e2e_udp PRIVATE mc_lcmtypes mc_convert mc_steps mc_model_file mc_capability_config GTest::gtest_main)
+target_include_directories(test_e2e_udp PRIVATE support)
+target_compile_definitions(test_e2e_udp PRIVATE MC_CONFIG_DIR="${MC_CONFIG_DIR}"
+  MC_BULLET_SIM="$<TARGET_FILE:bullet_sim>" MC_STEP_PLANNER="$<TARGET_FILE:step_planner>"
+  MC_MODEL_PUBLISHER="$<TARGET_FILE:model_publisher>" MC_CONTACT_PLANNER="$<TARGET_FILE:contact_planner>"
+  MC_CAMERA_SIM="$<TARGET_FILE:camera_sim>" MC_SURFACE_MAPPER="$<TARGET_FILE:surface_mapper>"
+  MC_WHOLE_BODY_CTRL="$<TARGET_FILE:whole_body_ctrl>" MC_MISSION="$<TARGET_FILE:mission>")
+add_dependencies(test_e2e_udp bullet_sim step_planner model_publisher contact_planner camera_sim surface_mapper
+  whole_body_ctrl mission)
+gtest_discover_tests(test_e2e_udp DISCOVERY_MODE PRE_TEST TEST_PREFIX udp. PROPERTIES TIMEOUT 600 RUN_SERIAL TRUE)

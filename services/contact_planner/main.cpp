@@ -1,5 +1,6 @@
 // contact_planner: whole-body multi-contact plans (Sec. V, VI) on LCM.
-//   in:  ROBOT_MODEL, SCENE, EST_ROBOT_STATE, CONTACT_PLAN_REQUEST, FOOTSTEP_PLAN (kept for requests naming one)
+//   in:  ROBOT_MODEL, SCENE, EST_ROBOT_STATE, CONTACT_PLAN_REQUEST, FOOTSTEP_PLAN (kept for requests naming one),
+//        SURFACE_MAP (terrain: map - the perceived surfaces are the terrain, see map_terrain.hpp)
 //   out: WHOLE_BODY_PLAN (one per request, also for rejected or failed ones), MC_STATUS
 // Requests are planned one at a time on a worker thread, in arrival order, so the service keeps
 // answering (heartbeat, progress, more requests queued) while it plans. The same seed and the
@@ -9,13 +10,16 @@
 #include <future>
 #include <mutex>
 
+#include "map_terrain.hpp"
 #include "mc/contact_plan_request_t.hpp"
 #include "mc/convert/plan.hpp"
 #include "mc/convert/scene.hpp"
 #include "mc/footstep_plan_t.hpp"
+#include "mc/model/kinematics.hpp"
 #include "mc/model/urdf_loader.hpp"
 #include "mc/robot_model_t.hpp"
 #include "mc/runtime/service.hpp"
+#include "mc/surface_map_t.hpp"
 #include "plan_task.hpp"
 
 namespace {
@@ -25,6 +29,13 @@ using mc::rt::Service;
 mc::rt::ConfigSchema schema() {
   mc::rt::ConfigSchema s;
   s.add("task_dir", std::string("tasks"), "directory of the FROM_SCENE tasks SCENE.yaml, relative to this file");
+  s.add("terrain", std::string("scene"),
+        "scene: SCENE's shapes are the terrain; map: SURFACE_MAP's surfaces, a patch under each sole and "
+        "map.affordances of SCENE (nothing else of SCENE)");
+  s.add("map.friction", 0.7, "friction assumed of perceived surfaces", 0.0, 10.0);
+  s.add("map.floor_thickness", 0.1, "[m] the surfaces' solids reach this far below the lowest one", 0.001, 10.0);
+  s.add("map.min_observations", int64_t{2}, "a surface seen in fewer frames is not used", 1.0, 1e6);
+  s.add("map.affordances", std::vector<std::string>{"handrail"}, "SCENE shapes kept in map mode when present");
   s.add("queue", int64_t{4}, "requests waiting at most; more are refused", 1.0, 1000.0);
   s.add("max_state_age", 0.0, "[s] refuse to plan from an older EST_ROBOT_STATE; 0 = any age", 0.0);
   s.add("time_limit", 30.0, "[s] default wall-clock budget of a plan", 0.1, 3600.0);
@@ -92,6 +103,9 @@ struct Planner {
   bool has_scene = false;
   std::shared_ptr<mc::CollisionChecker> checker;  // for `model` in `scene`
   const mc::rt::Latest<mc::robot_state_t>* state = nullptr;
+  bool map_terrain = false;  // terrain: map
+  mc::MapTerrainOptions map_options;
+  const mc::rt::Latest<mc::surface_map_t>* surface_map = nullptr;
 
   mc::whole_body_plan_t last_plan;  // the last successful plan, for LAST_PLAN requests
   bool has_last_plan = false;
@@ -197,18 +211,28 @@ struct Planner {
       return refuse(r, "EST_ROBOT_STATE: " + err);
     if (queue.size() >= max_queue)
       return refuse(r, "busy: " + std::to_string(queue.size()) + " requests are waiting already");
-    if (!checker) {
-      checker = std::make_shared<mc::CollisionChecker>(*model, mc::convert::to_obstacles(scene),
-                                                       mc::Configuration::neutral(*model));
-      checker->set_contact_tolerances(feet.surface_tolerance, feet.grasp_tolerance);  // the config's, everywhere
+    const mc::convert::RobotState now = mc::convert::to_state(*model, state->get());
+    // The terrain: the SCENE's, or in map mode this request's own from the map as it is now.
+    mc::scene_t terrain;
+    if (map_terrain) {
+      if (!surface_map->has()) return refuse(r, "terrain: map, and no SURFACE_MAP received yet");
+      if (const std::string err = terrain_now(now, terrain); !err.empty()) return refuse(r, err);
+    }
+    const mc::scene_t& world = map_terrain ? terrain : scene;
+    auto job_checker = map_terrain ? nullptr : checker;
+    if (!job_checker) {
+      job_checker = std::make_shared<mc::CollisionChecker>(*model, mc::convert::to_obstacles(world),
+                                                           mc::Configuration::neutral(*model));
+      job_checker->set_contact_tolerances(feet.surface_tolerance, feet.grasp_tolerance);  // the config's, everywhere
+      job_checker->set_sole_rectangle(feet.rect_min, feet.rect_max);
+      if (!map_terrain) checker = job_checker;
     }
     Job job;
     job.request = r;
     job.model = model;
     job.model_hash = model_hash;
-    job.checker = checker;
-    job.task =
-        mc::make_plan_task(*model, *checker, scene, mc::convert::to_state(*model, state->get()), r, task_dir, feet);
+    job.checker = job_checker;
+    job.task = mc::make_plan_task(*model, *job_checker, world, now, r, task_dir, feet);
     if (!job.task.error.empty()) return refuse(r, job.task.error);
     if (job.task.sequence.size() < 2)
       return refuse(r, std::to_string(job.task.sequence.size()) +
@@ -220,6 +244,35 @@ struct Planner {
                    " contact sets, seed " + std::to_string(r.seed));
     queue.push_back(std::move(job));
     start_next();
+  }
+
+  // Map mode: SURFACE_MAP's surfaces, a patch under each sole (from the state's kinematics) and
+  // the SCENE's affordances.
+  std::string terrain_now(const mc::convert::RobotState& now, mc::scene_t& out) {
+    mc::Data data(*model);
+    mc::forward_kinematics(*model, data, now.config);
+    std::vector<mc::Pose> soles;
+    for (const std::string& f : {feet.left_frame, feet.right_frame}) {
+      const int frame = model->frame_index(f);
+      if (frame < 0) return "the model has no foot frame '" + f + "'";
+      soles.push_back(mc::frame_pose(*model, data, model->frame(f)));
+    }
+    std::vector<std::string> notes;
+    const std::string err = mc::terrain_from_map(surface_map->get(), scene, soles, map_options, out, notes);
+    if (!err.empty()) return "terrain from SURFACE_MAP: " + err;
+    std::string left_out;
+    for (const std::string& n : notes) left_out += (left_out.empty() ? "" : "; ") + n;
+    std::string shapes;
+    for (const auto& sh : out.shapes) {
+      char buf[160];
+      std::snprintf(buf, sizeof buf, " %s (%.3f, %.3f, %.3f) size (%.2f, %.2f, %.2f);", sh.name.c_str(),
+                    sh.pose.position[0], sh.pose.position[1], sh.pose.position[2], sh.size[0], sh.size[1], sh.size[2]);
+      shapes += buf;
+    }
+    svc.log().info("terrain:" + shapes);
+    svc.log().info("terrain from SURFACE_MAP: " + std::to_string(out.num_shapes) + " shapes" +
+                   (left_out.empty() ? "" : ", left out: " + left_out));
+    return "";
   }
 
   void start_next() {
@@ -292,6 +345,14 @@ int run(Service& svc) {
   if (std::error_code ec; !std::filesystem::is_directory(p.task_dir, ec))
     throw std::runtime_error("config key 'task_dir': no directory " + p.task_dir);
   p.max_queue = static_cast<size_t>(cfg.get<int64_t>("queue"));
+  const std::string terrain = cfg.get<std::string>("terrain");
+  if (terrain != "scene" && terrain != "map")
+    throw std::runtime_error("config key 'terrain': '" + terrain + "' is neither scene nor map");
+  p.map_terrain = terrain == "map";
+  p.map_options.friction = cfg.get<double>("map.friction");
+  p.map_options.floor_thickness = cfg.get<double>("map.floor_thickness");
+  p.map_options.min_observations = static_cast<int>(cfg.get<int64_t>("map.min_observations"));
+  p.map_options.affordances = cfg.get<std::vector<std::string>>("map.affordances");
   p.max_state_age = cfg.get<double>("max_state_age");
   p.max_time_limit = cfg.get<double>("max_time_limit");
   auto vec2 = [&](const std::string& key) {
@@ -303,6 +364,7 @@ int run(Service& svc) {
   p.feet.right_frame = cfg.get<std::string>("feet.right_frame");
   p.feet.rect_min = vec2("feet.rect_min");
   p.feet.rect_max = vec2("feet.rect_max");
+  p.map_options.sole_min = p.feet.rect_min, p.map_options.sole_max = p.feet.rect_max;
   if ((p.feet.rect_min.array() >= p.feet.rect_max.array()).any())
     throw std::runtime_error("config keys feet.rect_min/rect_max: an empty rectangle");
   p.feet.friction_margin = cfg.get<double>("feet.friction_margin");
@@ -339,6 +401,7 @@ int run(Service& svc) {
   svc.subscribe<mc::scene_t>(mc::channels::SCENE,
                              [&](const mc::scene_t& s, const mc::rt::Received&) { p.on_scene(s); });
   p.state = &svc.keep_latest<mc::robot_state_t>(mc::channels::EST_ROBOT_STATE);
+  p.surface_map = &svc.keep_latest<mc::surface_map_t>(mc::channels::SURFACE_MAP);
   svc.subscribe<mc::footstep_plan_t>(
       mc::channels::FOOTSTEP_PLAN,
       [&](const mc::footstep_plan_t& f, const mc::rt::Received&) { p.on_footstep_plan(f); });

@@ -2,6 +2,7 @@
 
 #include <Eigen/Geometry>
 #include <cstdio>
+#include <filesystem>
 
 #include "mc/convert/contacts.hpp"
 #include "mc/convert/geometry.hpp"
@@ -46,13 +47,31 @@ std::string point_on_axis(const shape_t& s, double x, Vec3& out) {
   return "";
 }
 
+// The task's hand candidates: points on the axes of the shapes they name.
+std::string task_hands(const Task& task, const std::string& path, const scene_t& scene, std::vector<Contact>& hands) {
+  for (const auto& h : task.hands) {
+    const shape_t* rail = convert::find_shape(scene, h.along);
+    if (!rail) return path + ": no shape '" + h.along + "' in scene '" + scene.name + "'";
+    for (double x : h.x) {
+      Contact c;
+      c.end_effector = h.end_effector, c.label = "H" + std::to_string(hands.size() + 1);
+      c.type = Contact::Type::kBilateral;
+      if (const std::string err = point_on_axis(*rail, x, c.pose.p); !err.empty())
+        return path + ": hand candidate on '" + h.along + "': " + err;
+      hands.push_back(c);
+    }
+  }
+  return "";
+}
+
 // Surfaces under feet give their friction; contacts in the air or hands off any shape are errors.
 std::string attach_to_scene(ContactSequence& seq, const CollisionChecker& checker, const scene_t& scene,
                             const FootContactOptions& o) {
   for (auto& set : seq)
     for (auto& c : set) {
       const bool unilateral = c.type == Contact::Type::kUnilateral;
-      const auto near = checker.obstacles_near(c.pose.p, unilateral ? o.surface_tolerance : o.grasp_tolerance);
+      // the checker's tolerances are the config's (surface_tolerance, grasp_tolerance)
+      const auto near = checker.contact_surfaces(c.pose, unilateral);
       if (near.empty())
         return "contact " + c.label + " (" + c.end_effector + " at " + at(c.pose.p) + ") is on no " +
                (unilateral ? "surface" : "shape") + " of scene '" + scene.name + "'";
@@ -99,6 +118,18 @@ PlanTask make_plan_task(const Model& model, const CollisionChecker& checker, con
                                  convert::to_pose(f.sole_pose), options));
       }
       for (const auto& h : request.hand_candidates) hands.push_back(convert::to_contact(h));
+      // Without candidates of its own, the request uses the scene's task file's hands, if any
+      // (the affordances the paper placed by hand); its footsteps are the request's.
+      const std::string path = task_dir + "/" + scene.name + ".yaml";
+      if (hands.empty() && std::filesystem::exists(path)) {
+        Task task;
+        try {
+          task = load_task(path);
+        } catch (const TaskError& e) {
+          return out.error = std::string("FROM_FOOTSTEPS: ") + e.what(), out;
+        }
+        if (const std::string err = task_hands(task, path, scene, hands); !err.empty()) return out.error = err, out;
+      }
     } else {
       Task task;
       const std::string path = task_dir + "/" + scene.name + ".yaml";
@@ -110,24 +141,22 @@ PlanTask make_plan_task(const Model& model, const CollisionChecker& checker, con
       if (task.scene != scene.name)
         return out.error = path + ": the task is for scene '" + task.scene + "', the scene is '" + scene.name + "'",
                out;
+      if (task.footsteps.empty()) return out.error = path + ": FROM_SCENE needs the task's footsteps", out;
       for (const auto& f : task.footsteps)
         footsteps.push_back(foot(f.left ? options.left_frame : options.right_frame,
                                  (f.left ? "L" : "R") + std::to_string(++count[f.left ? 0 : 1]),
                                  yaw_pose(f.position, f.yaw), options));
-      for (const auto& h : task.hands) {
-        const shape_t* rail = convert::find_shape(scene, h.along);
-        if (!rail) return out.error = path + ": no shape '" + h.along + "' in scene '" + scene.name + "'", out;
-        for (double x : h.x) {
-          Contact c;
-          c.end_effector = h.end_effector, c.label = "H" + std::to_string(hands.size() + 1);
-          c.type = Contact::Type::kBilateral;
-          if (const std::string err = point_on_axis(*rail, x, c.pose.p); !err.empty())
-            return out.error = path + ": hand candidate on '" + h.along + "': " + err, out;
-          hands.push_back(c);
-        }
-      }
+      if (const std::string err = task_hands(task, path, scene, hands); !err.empty()) return out.error = err, out;
     }
     out.sequence = build_contact_sequence(initial, footsteps, hands, options.sequence);
+    // A plan from footsteps ends on the feet alone, so that the next plan, which starts from the
+    // feet where they are, finds no hand still holding on.
+    if (request.mode == contact_plan_request_t::FROM_FOOTSTEPS) {
+      ContactSet feet;
+      for (const Contact& c : out.sequence.back())
+        if (c.type == Contact::Type::kUnilateral) feet.push_back(c);
+      if (feet.size() < out.sequence.back().size()) out.sequence.push_back(feet);
+    }
   }
   if (const std::string err = check_sequence(out.sequence); !err.empty())
     return out.error = "invalid sequence: " + err, out;

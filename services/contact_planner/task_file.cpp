@@ -49,13 +49,27 @@ Task parse_task(const std::string& yaml, const std::string& origin) {
   } catch (const YAML::Exception& e) {
     throw TaskError(origin + ": " + e.what());
   }
-  only_keys(root, {"scene", "footsteps", "hands"}, origin, "top level");
+  only_keys(root, {"scene", "footsteps", "hands", "goal"}, origin, "top level");
   Task t;
   if (!root["scene"]) fail(origin, "top level", "'scene' is missing");
   t.scene = root["scene"].as<std::string>();
-  if (!root["footsteps"] || !root["footsteps"].IsSequence() || root["footsteps"].size() == 0)
+  if (root["footsteps"] && (!root["footsteps"].IsSequence() || root["footsteps"].size() == 0))
     fail(origin, "footsteps", "expected a non-empty list");
-  for (size_t i = 0; i < root["footsteps"].size(); ++i) {
+  if (root["goal"]) {
+    const YAML::Node g = root["goal"];
+    only_keys(g, {"position", "yaw"}, origin, "goal");
+    const auto p = numbers(g["position"], 3, origin, "goal.position");
+    t.goal_position = Vec3(p[0], p[1], p[2]);
+    t.has_goal = true;
+    if (g["yaw"]) {
+      try {
+        t.goal_yaw = g["yaw"].as<double>();
+      } catch (const YAML::Exception&) {
+        fail(origin, "goal.yaw", "not a number");
+      }
+    }
+  }
+  for (size_t i = 0; root["footsteps"] && i < root["footsteps"].size(); ++i) {
     const YAML::Node f = root["footsteps"][i];
     const std::string where = "footsteps[" + std::to_string(i) + "]";
     only_keys(f, {"foot", "position", "yaw"}, origin, where);

@@ -6,10 +6,14 @@
 //   mc_tool plan [--seed N] [--timeout S] [--lcm-url URL]
 //                                                   asks contact_planner for the scene's task (FROM_SCENE)
 //                                                   and prints the answer; exit 0 when a plan came back OK
+//   mc_tool go --goal X,Y,Z[,YAW] [--seed N] [--timeout S] [--lcm-url URL]
+//                                                   gives the mission its goal stance and follows MISSION_STATUS;
+//                                                   exit 0 when the goal is reached
 #include <lcm/lcm.h>
 #include <lcm/lcm-cpp.hpp>
 
 #include <chrono>
+#include <cmath>
 #include <cstdio>
 #include <cstring>
 #include <map>
@@ -18,6 +22,8 @@
 
 #include "mc/channels.hpp"
 #include "mc/contact_plan_request_t.hpp"
+#include "mc/mission_goal_t.hpp"
+#include "mc/mission_status_t.hpp"
 #include "mc/msg_check.hpp"
 #include "mc/msg_summary.hpp"
 #include "mc/service_status_t.hpp"
@@ -39,7 +45,10 @@ int usage(FILE* to = stderr) {
                "  reset [--lcm-url URL]\n"
                "      the simulator back to its scene's initial state\n"
                "  plan [--seed N] [--timeout SECONDS] [--lcm-url URL]\n"
-               "      asks contact_planner for the scene's task and prints the answer (exit 0: a plan)\n");
+               "      asks contact_planner for the scene's task and prints the answer (exit 0: a plan)\n"
+               "  go --goal X,Y,Z[,YAW] [--seed N] [--timeout SECONDS] [--lcm-url URL]\n"
+               "      gives the mission a goal stance (the soles' midpoint, world frame) and prints its\n"
+               "      progress until it is reached (exit 0) or failed (exit 1)\n");
   return to == stderr ? 2 : 0;
 }
 
@@ -239,6 +248,97 @@ int plan(int argc, char** argv) {
   return 1;
 }
 
+const char* mission_state_name(int8_t s) {
+  using S = mc::mission_status_t;
+  switch (s) {
+    case S::IDLE: return "idle";
+    case S::WAITING_FOR_MAP: return "looking";
+    case S::PLANNING_STEPS: return "planning footsteps";
+    case S::PLANNING_CONTACTS: return "planning contacts";
+    case S::EXECUTING: return "executing";
+    case S::REACHED: return "reached";
+    case S::FAILED: return "failed";
+  }
+  return "?";
+}
+
+// Sends the goal until the mission acknowledges it, then prints each change of its status.
+int go(int argc, char** argv) {
+  double timeout = 1800;
+  int64_t seed = 1;
+  std::string url;
+  double g[4] = {0, 0, 0, 0};
+  bool has_goal = false;
+  for (int i = 2; i < argc; ++i) {
+    const std::string a = argv[i];
+    if (a == "--goal" && i + 1 < argc) {
+      const int n = std::sscanf(argv[++i], "%lf,%lf,%lf,%lf", &g[0], &g[1], &g[2], &g[3]);
+      if (n < 3) {
+        std::fprintf(stderr, "mc_tool go: --goal needs X,Y,Z[,YAW], not '%s'\n", argv[i]);
+        return 2;
+      }
+      has_goal = true;
+    } else if (a == "--timeout" && i + 1 < argc) {
+      timeout = std::atof(argv[++i]);
+    } else if (a == "--seed" && i + 1 < argc) {
+      seed = std::atoll(argv[++i]);
+    } else if (a == "--lcm-url" && i + 1 < argc) {
+      url = argv[++i];
+    } else {
+      return usage();
+    }
+  }
+  if (!has_goal) return usage();
+  lcm::LCM lcm(url);
+  if (!usable(lcm)) return 1;
+  struct Ctx {
+    int64_t id = 0;
+    bool acknowledged = false;
+    int8_t state = -1;
+    std::string message;
+    mc::mission_status_t last{};
+  } ctx;
+  lcm.subscribeFunction<mc::mission_status_t, Ctx*>(
+      mc::channels::MISSION_STATUS,
+      [](const lcm::ReceiveBuffer*, const std::string&, const mc::mission_status_t* st, Ctx* c) {
+        if (st->goal_id != c->id) return;
+        c->acknowledged = true;
+        c->last = *st;
+        if (st->state == c->state && st->message == c->message) return;
+        c->state = st->state, c->message = st->message;
+        std::printf("mission: %s: %s\n", mission_state_name(st->state), st->message.c_str());
+        std::fflush(stdout);
+      },
+      &ctx);
+  mc::mission_goal_t m{};
+  m.utime = std::chrono::duration_cast<std::chrono::microseconds>(std::chrono::system_clock::now().time_since_epoch())
+                .count();
+  m.goal_id = ctx.id = m.utime / 1000000;
+  m.goal.position[0] = g[0], m.goal.position[1] = g[1], m.goal.position[2] = g[2];
+  m.goal.orientation[0] = std::cos(0.5 * g[3]), m.goal.orientation[3] = std::sin(0.5 * g[3]);
+  m.seed = seed;
+  const auto end = std::chrono::steady_clock::now() + std::chrono::duration<double>(timeout);
+  auto left = [&] { return std::chrono::duration<double>(end - std::chrono::steady_clock::now()).count(); };
+  for (int k = 0; !ctx.acknowledged && left() > 0 && k < 60; ++k) {
+    lcm.publish(mc::channels::MISSION_GOAL, &m);
+    for (int j = 0; j < 10 && !ctx.acknowledged; ++j) lcm.handleTimeout(50);
+  }
+  if (!ctx.acknowledged) {
+    std::printf("go: the mission did not take the goal (is it running? scripts/mc up e2e)\n");
+    return 1;
+  }
+  using S = mc::mission_status_t;
+  while (left() > 0 && ctx.state != S::REACHED && ctx.state != S::FAILED) lcm.handleTimeout(100);
+  const mc::mission_status_t& st = ctx.last;
+  std::printf(
+      "go: %s after %d segments, %d steps; %.3f m from the goal; first lift %.2f s after the goal; last "
+      "footstep plan %.3f s, last contact plan %.2f s\n",
+      mission_state_name(st.state), st.segment, st.steps_taken, st.distance_to_goal, st.first_lift_latency,
+      st.last_step_plan_time, st.last_contact_plan_time);
+  if (ctx.state != S::REACHED && ctx.state != S::FAILED) std::printf("go: no outcome within %.0f s\n", timeout);
+  return ctx.state == S::REACHED ? 0 : 1;
+}
+
 }  // namespace
 
 int main(int argc, char** argv) {
@@ -248,6 +348,7 @@ int main(int argc, char** argv) {
   if (cmd == "status") return status(argc, argv);
   if (cmd == "logdump" && argc == 3) return logdump(argv[2]);
   if (cmd == "plan") return plan(argc, argv);
+  if (cmd == "go") return go(argc, argv);
   if (cmd == "reset") return reset(argc, argv);
   return usage();
 }

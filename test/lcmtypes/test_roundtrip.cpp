@@ -45,7 +45,7 @@ TEST(LcmTypes, EveryTypeRoundTripsEmptyRandomAndMaximal) {
     for (uint64_t seed = 0; seed < 20; ++seed) round_trip<T>(Filler::Size::kRandom, seed, name);
     round_trip<T>(Filler::Size::kMax, 7, name);
   });
-  EXPECT_EQ(types, 26);
+  EXPECT_EQ(types, 28);
 }
 
 TEST(LcmTypes, MaximalArraysAreAtTheirLimit) {

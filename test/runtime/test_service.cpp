@@ -215,7 +215,7 @@ TEST(Service, EveryTypeDecodesAnEmptyMessageAfterAFullOneAsFresh) {
     std::string diff;
     EXPECT_TRUE(mc::msg::equal(fresh, received[1], diff)) << "differs at " << diff;
   });
-  EXPECT_EQ(types, 26);
+  EXPECT_EQ(types, 28);
 }
 
 }  // namespace

@@ -46,6 +46,22 @@ TEST(TaskFile, BadEntriesNameFileAndEntry) {
   EXPECT_NE(error_of("scene: s\n" + ok_step + "extra: 1").find("unknown key 'extra'"), std::string::npos);
   EXPECT_EQ(error_of("scene: s\n" + ok_step), "");
   EXPECT_THROW(load_task("/nonexistent/task.yaml"), TaskError);
+  EXPECT_NE(error_of("scene: s\ngoal: {position: [1, 0]}").find("goal.position"), std::string::npos);
+  EXPECT_NE(error_of("scene: s\ngoal: {position: [1, 0, 0], yaw: x}").find("goal.yaw: not a number"),
+            std::string::npos);
+}
+
+// A task for FROM_FOOTSTEPS requests: hands and a goal, the footsteps left to the step planner.
+TEST(TaskFile, HandsAndAGoalWithoutFootsteps) {
+  const Task t = parse_task(
+      "scene: s\nhands: [{end_effector: l_grasp, along: handrail, x: [0.2, 0.6]}]\n"
+      "goal: {position: [1.35, 0, 0.6], yaw: 0.1}",
+      "t.yaml");
+  EXPECT_TRUE(t.footsteps.empty());
+  ASSERT_EQ(t.hands.size(), 1u);
+  ASSERT_TRUE(t.has_goal);
+  EXPECT_EQ(t.goal_position, Vec3(1.35, 0, 0.6));
+  EXPECT_DOUBLE_EQ(t.goal_yaw, 0.1);
 }
 
 }  // namespace
