@@ -118,19 +118,7 @@ struct Pipeline {
         this);
   }
 
-  bool start_loop() {
-    mc::sim_command_t reset{};
-    reset.command = mc::sim_command_t::RESET;
-    reset.base_pose.orientation[0] = 1;
-    bool running = false;
-    for (int attempt = 0; attempt < 20 && !running; ++attempt) {
-      client.lcm.publish(mc::channels::SIM_COMMAND, &reset);
-      running = client.wait([&] { return client.statuses > 0; }, 0.5);
-    }
-    client.lcm.publish(mc::channels::SIM_COMMAND, &reset);  // from the scene's stance, balanced
-    client.listen(0.5);
-    return running;
-  }
+  bool start_loop() { return client.start_loop(0.5); }
 
   // Gives the goal until the mission says it has it, then waits for REACHED or FAILED.
   mc::mission_status_t go(int64_t id, double x, double z, double timeout) {

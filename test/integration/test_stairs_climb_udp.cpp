@@ -58,19 +58,7 @@ struct Climb {
     ctrl = std::make_unique<ChildProcess>(std::vector<std::string>{MC_WHOLE_BODY_CTRL, "--lcm-url", url, "--config",
                                                                    write("ctrl", "follow_plans: true\n")});
   }
-  bool start_loop() {
-    mc::sim_command_t reset{};
-    reset.command = mc::sim_command_t::RESET;
-    reset.base_pose.orientation[0] = 1;
-    bool running = false;
-    for (int attempt = 0; attempt < 20 && !running; ++attempt) {
-      client.lcm.publish(mc::channels::SIM_COMMAND, &reset);
-      running = client.wait([&] { return client.statuses > 0; }, 0.5);
-    }
-    client.lcm.publish(mc::channels::SIM_COMMAND, &reset);  // from the scene's stance, balanced
-    client.listen(0.2);
-    return running;
-  }
+  bool start_loop() { return client.start_loop(0.2); }
   // Asks for the scene's plan until the planner has what it needs; "" or why not.
   std::string plan() {
     for (int attempt = 1; attempt <= 20; ++attempt) {

@@ -14,6 +14,7 @@
 #include "mc/controller_status_t.hpp"
 #include "mc/robot_state_t.hpp"
 #include "mc/service_status_t.hpp"
+#include "mc/sim_command_t.hpp"
 #include "mc/whole_body_plan_t.hpp"
 
 namespace mc::testing {
@@ -65,6 +66,22 @@ struct PipelineClient {
   }
   void listen(double seconds) {
     wait([] { return false; }, seconds);
+  }
+  // Starts the loop of a lockstep simulation and its controller: a RESET publishes the first state
+  // (sent until the controller answers, which it does once it has the model), and one more starts
+  // the robot from the scene's stance, balanced. False when the controller never answered.
+  bool start_loop(double settle) {
+    mc::sim_command_t reset{};
+    reset.command = mc::sim_command_t::RESET;
+    reset.base_pose.orientation[0] = 1;
+    bool running = false;
+    for (int attempt = 0; attempt < 20 && !running; ++attempt) {
+      lcm.publish(mc::channels::SIM_COMMAND, &reset);
+      running = wait([&] { return statuses > 0; }, 0.5);
+    }
+    lcm.publish(mc::channels::SIM_COMMAND, &reset);
+    listen(settle);
+    return running;
   }
   std::string all_reports() const {
     std::string out;
