@@ -258,20 +258,16 @@ struct Planner {
       soles.push_back(mc::frame_pose(*model, data, model->frame(f)));
     }
     std::vector<std::string> notes;
-    const std::string err = mc::terrain_from_map(surface_map->get(), scene, soles, map_options, out, notes);
-    if (!err.empty()) return "terrain from SURFACE_MAP: " + err;
-    std::string left_out;
-    for (const std::string& n : notes) left_out += (left_out.empty() ? "" : "; ") + n;
-    std::string shapes;
+    mc::terrain_from_map(surface_map->get(), scene, soles, map_options, out, notes);
+    std::string line = "terrain from SURFACE_MAP:";
     for (const auto& sh : out.shapes) {
       char buf[160];
-      std::snprintf(buf, sizeof buf, " %s (%.3f, %.3f, %.3f) size (%.2f, %.2f, %.2f);", sh.name.c_str(),
+      std::snprintf(buf, sizeof buf, " %s at (%.3f, %.3f, %.3f), (%.2f, %.2f, %.2f);", sh.name.c_str(),
                     sh.pose.position[0], sh.pose.position[1], sh.pose.position[2], sh.size[0], sh.size[1], sh.size[2]);
-      shapes += buf;
+      line += buf;
     }
-    svc.log().info("terrain:" + shapes);
-    svc.log().info("terrain from SURFACE_MAP: " + std::to_string(out.num_shapes) + " shapes" +
-                   (left_out.empty() ? "" : ", left out: " + left_out));
+    for (const std::string& n : notes) line += " left out " + n + ";";
+    svc.log().info(line);
     return "";
   }
 

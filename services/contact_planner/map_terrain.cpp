@@ -29,8 +29,8 @@ Vec3 vec(const double* v) {
 
 }  // namespace
 
-std::string terrain_from_map(const surface_map_t& map, const scene_t& scene, const std::vector<Pose>& soles,
-                             const MapTerrainOptions& o, scene_t& out, std::vector<std::string>& notes) {
+void terrain_from_map(const surface_map_t& map, const scene_t& scene, const std::vector<Pose>& soles,
+                      const MapTerrainOptions& o, scene_t& out, std::vector<std::string>& notes) {
   out = scene_t{};
   out.utime = map.utime;
   out.name = scene.name;  // the task file is the scene's
@@ -83,8 +83,6 @@ std::string terrain_from_map(const surface_map_t& map, const scene_t& scene, con
   for (const std::string& name : o.affordances)
     if (const shape_t* s = convert::find_shape(scene, name)) out.shapes.push_back(*s);
   out.num_shapes = static_cast<int32_t>(out.shapes.size());
-  if (map.surfaces.empty() && soles.empty()) return "the map has no surfaces";
-  return "";
 }
 
 }  // namespace mc

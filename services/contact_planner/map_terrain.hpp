@@ -31,9 +31,9 @@ struct MapTerrainOptions {
   double snap_distance = 0.3;  // [m] ... with its boundary this close to the sole is under it
 };
 
-// `soles`: the poses of the soles in contact now (world frame). Returns an empty string, or why
-// no terrain can be made; `notes` lists the surfaces left out and why.
-std::string terrain_from_map(const surface_map_t& map, const scene_t& scene, const std::vector<Pose>& soles,
-                             const MapTerrainOptions& options, scene_t& out, std::vector<std::string>& notes);
+// `soles`: the poses of the soles in contact now (world frame). `notes` lists the surfaces left
+// out and why.
+void terrain_from_map(const surface_map_t& map, const scene_t& scene, const std::vector<Pose>& soles,
+                      const MapTerrainOptions& options, scene_t& out, std::vector<std::string>& notes);
 
 }  // namespace mc

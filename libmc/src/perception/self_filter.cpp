@@ -31,15 +31,17 @@ int SelfFilter::apply(const PinholeCamera& cam, const Pose& world_T_optical, con
         for (int k = std::max(0, u - r); k <= std::min(w - 1, u + r); ++k) g[k] = 1;
   }
   int removed = 0;
-  for (int u = 0; u < w; ++u)
-    for (int v = 0; v < h; ++v) {
-      if (!grown_[static_cast<size_t>(v) * w + u]) continue;
-      for (int k = std::max(0, v - r); k <= std::min(h - 1, v + r); ++k) {
-        uint16_t& d = depth[static_cast<size_t>(k) * w + u];
-        removed += d != 0;
-        d = 0;
-      }
+  for (int v = 0; v < h; ++v) {
+    const int k0 = std::max(0, v - r), k1 = std::min(h - 1, v + r);
+    uint16_t* d = depth + static_cast<size_t>(v) * w;
+    for (int u = 0; u < w; ++u) {
+      bool near = false;  // a grown pixel within r rows of this one, in its column
+      for (int k = k0; k <= k1 && !near; ++k) near = grown_[static_cast<size_t>(k) * w + u] != 0;
+      if (!near) continue;
+      removed += d[u] != 0;
+      d[u] = 0;
     }
+  }
   return removed;
 }
 

@@ -89,6 +89,13 @@ void SurfaceMap::clear() {
   next_id_ = 1;
 }
 
+// Do two surfaces lie in one plane: normals within match_angle, each centroid within match_offset
+// of the other's plane?
+bool SurfaceMap::same_plane(const Vec3& c1, const Vec3& n1, const Vec3& c2, const Vec3& n2) const {
+  return n1.dot(n2) >= std::cos(params_.match_angle) && std::fabs(n1.dot(c2 - c1)) <= params_.match_offset &&
+         std::fabs(n2.dot(c1 - c2)) <= params_.match_offset;
+}
+
 std::vector<int> SurfaceMap::match(const std::vector<Observation>& obs) const {
   // Greedy one-to-one by centroid distance among the pairs that agree in normal and plane.
   struct Pair {
@@ -96,13 +103,10 @@ std::vector<int> SurfaceMap::match(const std::vector<Observation>& obs) const {
     int o, m;
   };
   std::vector<Pair> pairs;
-  const double cos_angle = std::cos(params_.match_angle);
   for (size_t o = 0; o < obs.size(); ++o) {
     for (size_t m = 0; m < surfaces_.size(); ++m) {
       const MapSurface& s = surfaces_[m];
-      if (obs[o].normal.dot(s.normal) < cos_angle) continue;
-      if (std::fabs(s.normal.dot(obs[o].centroid - s.centroid)) > params_.match_offset) continue;
-      if (std::fabs(obs[o].normal.dot(s.centroid - obs[o].centroid)) > params_.match_offset) continue;
+      if (!same_plane(s.centroid, s.normal, obs[o].centroid, obs[o].normal)) continue;
       const double d = (obs[o].centroid - s.centroid).norm();
       // Near centroids, or (a surface seen in part) overlapping boundaries.
       if (d <= params_.match_distance || overlap(s, obs[o], d))
@@ -285,14 +289,11 @@ MapUpdate SurfaceMap::update(const std::vector<Surface>& surfaces, const Pose& w
 }
 
 int SurfaceMap::overlapping(const Observation& o) const {
-  const double cos_angle = std::cos(params_.match_angle);
   int best = -1;
   double best_d = 0;
   for (size_t m = 0; m < surfaces_.size(); ++m) {
     const MapSurface& s = surfaces_[m];
-    if (o.normal.dot(s.normal) < cos_angle) continue;
-    if (std::fabs(s.normal.dot(o.centroid - s.centroid)) > params_.match_offset) continue;
-    if (std::fabs(o.normal.dot(s.centroid - o.centroid)) > params_.match_offset) continue;
+    if (!same_plane(s.centroid, s.normal, o.centroid, o.normal)) continue;
     const double d = (o.centroid - s.centroid).norm();
     if ((best < 0 || d < best_d) && overlap(s, o, d)) best = static_cast<int>(m), best_d = d;
   }
@@ -310,11 +311,7 @@ int SurfaceMap::merge_overlapping() {
       Observation o;
       o.centroid = b.centroid, o.normal = b.normal, o.points = b.boundary, o.complete = b.complete;
       o.radius = radius(b.boundary, b.centroid);
-      const double cos_angle = std::cos(params_.match_angle);
-      const bool same_plane = a.normal.dot(b.normal) >= cos_angle &&
-                              std::fabs(a.normal.dot(b.centroid - a.centroid)) <= params_.match_offset &&
-                              std::fabs(b.normal.dot(a.centroid - b.centroid)) <= params_.match_offset;
-      if (!same_plane || !overlap(a, o, (a.centroid - b.centroid).norm())) {
+      if (!same_plane(a.centroid, a.normal, b.centroid, b.normal) || !overlap(a, o, (a.centroid - b.centroid).norm())) {
         ++j;
         continue;
       }

@@ -82,6 +82,7 @@ class SurfaceMap {
     double area = 0, radius = 0;
   };
   bool overlap(const MapSurface& m, const Observation& o, double centroid_distance) const;
+  bool same_plane(const Vec3& c1, const Vec3& n1, const Vec3& c2, const Vec3& n2) const;
   std::vector<int> match(const std::vector<Observation>& obs) const;
   int overlapping(const Observation& o) const;  // the nearest map surface it overlaps in one plane, or -1
   int merge_overlapping();                      // returns how many were merged away
