@@ -77,9 +77,11 @@ struct ClosedLoop {
 
   struct FollowResult {
     bool fell = false;
-    std::string failure;           // a grasp refused, the QP failing, ...
-    double max_slide = 0;          // [m] largest drift of a fully loaded balancing contact
-    double max_com_error = 0;      // [m]
+    std::string failure;         // a grasp refused, the QP failing, ...
+    double max_slide = 0;        // [m] largest drift of a fully loaded balancing contact
+    double max_com_error = 0;    // [m]
+    double max_qp_residual = 0;  // [N] largest residual of eq. (26), and the plan time it came at
+    double max_qp_residual_time = 0;
     Pose final_left, final_right;  // sole poses at the end
   };
 
@@ -144,6 +146,10 @@ struct ClosedLoop {
       anchor = still;
       const BalanceOutput& out = controller.compute(st.config, st.nu, reference);
       r.max_com_error = std::max(r.max_com_error, out.com_error.norm());
+      if (out.qp_residual > r.max_qp_residual) {
+        r.max_qp_residual = out.qp_residual;
+        r.max_qp_residual_time = follower.time();
+      }
       if (out.status == ForceDistributionResult::Status::kFailed && r.failure.empty())
         r.failure = "controller: " + out.message;
       sim.set_joint_torques(out.tau);

@@ -1,9 +1,11 @@
 // Closed-loop balancing in the Bullet simulation (Sec. VI), one process, 1 kHz: standing,
 // pushes at the hip, CoM shifts, a foot onto the first step, and the paper's stairs climb with
-// the handrail following the planner's plan (Sec. VII), then the same on 0.15 m building stairs.
+// the handrail following the planner's plan (Sec. VII), then the same on 0.15 m building stairs;
+// a walk on the feet alone.
 #include <gtest/gtest.h>
 
 #include "closed_loop_fixture.hpp"
+#include "mc/control/supervisor.hpp"
 #include "stairs_fixture.hpp"
 
 namespace mc {
@@ -70,6 +72,7 @@ TEST(BalanceClosedLoop, LiftsAFootAndPlacesItOnTheFirstStep) {
   EXPECT_EQ(r.failure, "");
   EXPECT_LT((r.final_left.p - l2.pose.p).norm(), 0.03);
   EXPECT_LT(r.max_slide, 0.01);
+  EXPECT_LT(r.max_qp_residual, SupervisorConfig{}.max_qp_residual);
 }
 
 TEST(BalanceClosedLoop, ClimbsThePaperStairsWithTheHandrail) {
@@ -91,8 +94,39 @@ TEST(BalanceClosedLoop, ClimbsThePaperStairsWithTheHandrail) {
   EXPECT_LT((r.final_left.p - steps[4].pose.p).norm(), 0.03);
   EXPECT_LT((r.final_right.p - steps[5].pose.p).norm(), 0.03);
   EXPECT_LT(r.max_slide, 0.01);  // issue #6: no contact sliding more than 1 cm (measured 6.8 mm)
+  EXPECT_LT(r.max_qp_residual, SupervisorConfig{}.max_qp_residual);
   std::printf("climb: %.1f s of motion, max slide %.4f m, max CoM error %.4f m\n", plan.duration, r.max_slide,
               r.max_com_error);
+}
+
+// Walking on the feet alone, four 0.2 m strides: every phase on one sole is slowed until the
+// CoM's acceleration needs at most a quarter of the plan's CoP margin (single_support_cop_share),
+// so the controller meets the compliance of eq. (26) on one foot: a residual under 1 N, a fifth
+// of the supervisor's HOLD limit (measured 0.00 N; 4.5 N with half the margin, and 15 N on the
+// first lift of 0.15 m strides from the UDP test's start without that timing, which the services
+// then held).
+TEST(BalanceClosedLoop, WalksOnTheFeetAloneWithinTheHoldLimitOfEq26) {
+  testing::ClosedLoop loop("flat");
+  const ContactSet feet = loop.current_feet();
+  std::vector<Contact> steps;
+  for (int i = 1; i <= 2; ++i)
+    for (const ContactSet::value_type& f : feet) {
+      Contact c = testing::sole_contact(f.end_effector, f.label.substr(0, 1) + std::to_string(i + 1));
+      c.pose = f.pose;
+      c.pose.p.x() += 0.2 * i;
+      steps.push_back(c);
+    }
+  const SequencePlan plan = loop.plan(build_contact_sequence(feet, steps, {}), loop.obstacles());
+  ASSERT_TRUE(plan.ok) << plan.message;
+  const auto r = loop.follow(plan);
+  EXPECT_FALSE(r.fell);
+  EXPECT_EQ(r.failure, "");
+  EXPECT_LT(r.max_qp_residual, 0.2 * SupervisorConfig{}.max_qp_residual) << "at plan time " << r.max_qp_residual_time;
+  EXPECT_LT((r.final_left.p - steps[2].pose.p).norm(), 0.03);
+  EXPECT_LT((r.final_right.p - steps[3].pose.p).norm(), 0.03);
+  EXPECT_LT(r.max_slide, 0.01);
+  std::printf("flat walk: %.1f s of motion, max residual %.2f N at %.1f s, max slide %.4f m, max CoM error %.4f m\n",
+              plan.duration, r.max_qp_residual, r.max_qp_residual_time, r.max_slide, r.max_com_error);
 }
 
 // Building stairs: 0.15 m risers, 0.28 m treads, the rail rising along them.
@@ -119,6 +153,7 @@ TEST(BalanceClosedLoop, ClimbsTheBuildingStairsWithTheHandrail) {
   EXPECT_LT((r.final_left.p - steps[4].pose.p).norm(), 0.03);
   EXPECT_LT((r.final_right.p - steps[5].pose.p).norm(), 0.03);
   EXPECT_LT(r.max_slide, 0.01);  // issue #6 (measured 1.3 mm)
+  EXPECT_LT(r.max_qp_residual, SupervisorConfig{}.max_qp_residual);
   std::printf("building climb: %.1f s of motion, max slide %.4f m, max CoM error %.4f m\n", plan.duration, r.max_slide,
               r.max_com_error);
 }

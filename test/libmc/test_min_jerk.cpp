@@ -101,6 +101,29 @@ TEST(MinJerk, TimeScalingStretchesTheDurations) {
   EXPECT_LT((slow.sample(slow.duration() * 0.3).point - fast.sample(fast.duration() * 0.3).point).norm(), 1e-9);
 }
 
+// A segment's minimum duration holds when the limits allow it faster, and
+// duration_for_acceleration is the duration whose peak acceleration is the one given.
+TEST(MinJerk, MinimumDurationsSlowTheirSegmentsOnly) {
+  Fixture f;
+  const MinimumJerkPath free(f.layout, f.points, f.vmax, f.amax);
+  std::vector<double> minimum(f.points.size() - 1, 0.0);
+  const auto& t = free.waypoint_times();
+  minimum[1] = 3.0 * (t[2] - t[1]);
+  const MinimumJerkPath slowed(f.layout, f.points, f.vmax, f.amax, 1.0, minimum);
+  const auto& u = slowed.waypoint_times();
+  for (size_t k = 0; k + 1 < t.size(); ++k)
+    EXPECT_NEAR(u[k + 1] - u[k], k == 1 ? minimum[1] : t[k + 1] - t[k], 1e-12) << "segment " << k;
+
+  const double d = 0.3, a = 0.2, T = MinimumJerkPath::duration_for_acceleration(d, a);
+  PathLayout line = PathLayout().euclidean(1);
+  const std::vector<Eigen::VectorXd> ends = {Eigen::VectorXd::Zero(1), Eigen::VectorXd::Constant(1, d)};
+  const MinimumJerkPath one(line, ends, Eigen::VectorXd::Constant(1, 1e3), Eigen::VectorXd::Constant(1, 1e3), 1.0, {T});
+  double peak = 0;
+  for (int i = 0; i <= 4000; ++i) peak = std::max(peak, std::fabs(one.sample(T * i / 4000.0).acceleration[0]));
+  EXPECT_NEAR(peak, a, 1e-4 * a);
+  EXPECT_THROW(MinimumJerkPath(f.layout, f.points, f.vmax, f.amax, 1.0, {1.0}), std::invalid_argument);
+}
+
 TEST(MinJerk, BadInputIsRejected) {
   Fixture f;
   EXPECT_THROW(MinimumJerkPath(f.layout, {}, f.vmax, f.amax), std::invalid_argument);

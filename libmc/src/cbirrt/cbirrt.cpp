@@ -275,10 +275,10 @@ void shortcut(CBiRRTJmulti& planner, std::vector<Eigen::VectorXd>& path, const C
 
 // The endpoints are stances of the IK, here re-anchored at this chain's first contact (the other
 // contacts move within the IK's 1e-5 m): at a constraint's boundary their e_qp can come out at a
-// few 1e-4 N. They are accepted up to 1 mN: a plan publishes a stance from the IK's own
-// configuration (e_qp <= 1e-6 N), not from this anchoring. Every node CBiRRT adds must meet the
-// 1e-6 N of the validity check.
-constexpr double kStanceStabilityTolerance = 1e-3;  // [N]
+// few mN (2.5 mN on a walk of 0.2 m strides on flat ground). They are accepted up to 10 mN, 1e-5
+// of TORO's weight: a plan publishes a stance from the IK's own configuration (e_qp <= 1e-6 N),
+// not from this anchoring. Every node CBiRRT adds must meet the 1e-6 N of the validity check.
+constexpr double kStanceStabilityTolerance = 1e-2;  // [N]
 
 std::string check_endpoint(ClosedChain& chain, ChainValidity& validity, const char* name, const Eigen::VectorXd& q,
                            double tolerance) {

@@ -33,7 +33,7 @@ int PathLayout::velocity_size() const {
 
 MinimumJerkPath::MinimumJerkPath(PathLayout layout, const std::vector<Eigen::VectorXd>& points,
                                  const Eigen::VectorXd& max_velocity, const Eigen::VectorXd& max_acceleration,
-                                 double time_scale)
+                                 double time_scale, const std::vector<double>& min_durations)
     : layout_(std::move(layout)), points_(points) {
   const int np = layout_.point_size(), nv = layout_.velocity_size();
   if (points.empty()) throw std::invalid_argument("a path needs at least one point");
@@ -43,6 +43,8 @@ MinimumJerkPath::MinimumJerkPath(PathLayout layout, const std::vector<Eigen::Vec
     throw std::invalid_argument("limits and time scale must be positive");
   for (const auto& p : points)
     if (p.size() != np || !p.allFinite()) throw std::invalid_argument("a point has the wrong size or is not finite");
+  if (!min_durations.empty() && min_durations.size() + 1 != points.size())
+    throw std::invalid_argument("min_durations needs one entry per segment");
   times_.push_back(0.0);
   for (size_t k = 1; k < points.size(); ++k) {
     Eigen::VectorXd d(nv);
@@ -59,7 +61,7 @@ MinimumJerkPath::MinimumJerkPath(PathLayout layout, const std::vector<Eigen::Vec
       }
       ip += b.dim;
     }
-    double T = 0;
+    double T = min_durations.empty() ? 0.0 : min_durations[k - 1];
     for (int i = 0; i < nv; ++i) {
       const double a = std::fabs(d[i]);
       T = std::max({T, kPeakVelocity * a / max_velocity[i], std::sqrt(kPeakAcceleration * a / max_acceleration[i])});
@@ -67,6 +69,10 @@ MinimumJerkPath::MinimumJerkPath(PathLayout layout, const std::vector<Eigen::Vec
     deltas_.push_back(d);
     times_.push_back(times_.back() + T * time_scale);
   }
+}
+
+double MinimumJerkPath::duration_for_acceleration(double d, double a) {
+  return std::sqrt(kPeakAcceleration * std::fabs(d) / a);
 }
 
 PathSample MinimumJerkPath::sample(double t) const {

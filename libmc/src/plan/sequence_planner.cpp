@@ -103,6 +103,29 @@ std::vector<ComConfiguration> swing_vias(const Model& model, CollisionChecker* c
   return vias;
 }
 
+// Per segment, the shortest duration at which the CoM's horizontal acceleration on a single sole
+// shifts its centre of pressure (h a / g) by at most single_support_cop_share of the CoP margin.
+std::vector<double> single_support_durations(const Model& model, const ContactSequence& sequence,
+                                             const std::vector<PlanWaypoint>& waypoints,
+                                             const SequencePlanOptions& options) {
+  std::vector<double> out(waypoints.empty() ? 0 : waypoints.size() - 1, 0.0);
+  const double g = model.gravity.norm();
+  const Eigen::Vector2d shift = options.single_support_cop_share * options.cop_margin;
+  if (!(g > 0) || !(shift.minCoeff() > 0)) return out;
+  for (size_t i = 1; i < waypoints.size(); ++i) {
+    const ContactSet& set = sequence[static_cast<size_t>(waypoints[i].phase)];
+    if (set.size() != 1 || set[0].type != Contact::Type::kUnilateral) continue;
+    const Pose& sole = set[0].pose;
+    const Vec3 a = waypoints[i - 1].y.com, b = waypoints[i].y.com;
+    const double h = std::max(a.z(), b.z()) - sole.p.z();
+    if (!(h > 0)) continue;
+    const Vec3 d = sole.R.transpose() * (b - a);  // sole axes
+    for (int axis = 0; axis < 2; ++axis)
+      out[i - 1] = std::max(out[i - 1], MinimumJerkPath::duration_for_acceleration(d[axis], g * shift[axis] / h));
+  }
+  return out;
+}
+
 }  // namespace
 
 SequencePlan plan_sequence(const Model& model, CollisionChecker* checker, const ContactSequence& sequence,
@@ -340,7 +363,8 @@ SequencePlan plan_all_transitions(const Model& model, CollisionChecker* checker,
   amax << Eigen::Vector3d::Constant(options.com_acceleration), Eigen::Vector3d::Constant(options.hip_acceleration),
       Eigen::VectorXd::Constant(model.nq(), options.joint_acceleration),
       Eigen::VectorXd::Constant(f_size, options.force_acceleration);
-  const MinimumJerkPath timing(layout, points, vmax, amax, options.time_scale);
+  const MinimumJerkPath timing(layout, points, vmax, amax, options.time_scale,
+                               single_support_durations(model, sequence, plan.waypoints, options));
   for (size_t i = 0; i < plan.waypoints.size(); ++i) plan.waypoints[i].time = timing.waypoint_times()[i];
   plan.duration = timing.duration();
   plan.ok = true;

@@ -4,7 +4,8 @@
 // which starts and ends at rest (zero velocity and acceleration), so the quasi-static
 // waypoints of the planner are met exactly. Each segment's duration is the shortest that
 // keeps every coordinate within its velocity and acceleration limits (peak |v| = 1.875 |d|/T,
-// peak |a| = 5.7735 |d|/T^2 for a displacement d), times a scale factor.
+// peak |a| = 5.7735 |d|/T^2 for a displacement d) and at least the segment's given minimum,
+// times a scale factor.
 //
 // A point is a vector made of blocks: Euclidean blocks (CoM position, joints, forces) and
 // rotation blocks (hip orientation R_b, stored as a unit quaternion w, x, y, z), which are
@@ -39,9 +40,12 @@ class MinimumJerkPath {
  public:
   // limits: per velocity coordinate (velocity_size()); a rotation block's three limits bound
   // the angular velocity and acceleration about the rotating frame's own axes. time_scale > 1
-  // slows down.
+  // slows down. min_durations, when given, has one entry per segment (points.size() - 1) [s].
   MinimumJerkPath(PathLayout layout, const std::vector<Eigen::VectorXd>& points, const Eigen::VectorXd& max_velocity,
-                  const Eigen::VectorXd& max_acceleration, double time_scale = 1.0);
+                  const Eigen::VectorXd& max_acceleration, double time_scale = 1.0,
+                  const std::vector<double>& min_durations = {});
+  // The shortest duration of a rest-to-rest segment of displacement d within acceleration a.
+  static double duration_for_acceleration(double d, double a);
 
   double duration() const { return times_.back(); }
   const std::vector<double>& waypoint_times() const { return times_; }

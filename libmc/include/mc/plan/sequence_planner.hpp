@@ -50,6 +50,14 @@ struct SequencePlanOptions {
   // ... and their tangential forces within this share of the friction cone (7): a stance at the
   // cone's edge left the controller no room for its compliance forces, and the sole crept.
   double friction_scale = 0.85;
+  // On a single sole the CoM's horizontal acceleration a moves the centre of pressure by h a / g
+  // (the linear inverted pendulum, h the CoM's height above the sole): segments held by one sole
+  // are slowed until that shift stays within this share of cop_margin, per axis of the sole. The
+  // quasi-static plan is otherwise not followable on one foot: the CoP the motion needs runs
+  // past the sole's edge (the controller's residual of eq. (26) on every lift). Of TORO's 25 mm
+  // lateral margin the controller keeps 10 mm (BalanceGains::cop_margin); the quarter leaves
+  // 9 mm for its hip compliance and the swing leg's momentum (at 0.5 the CoP reached the edge).
+  double single_support_cop_share = 0.25;
   // A foot moving between placements goes through two stances with its sole this far above the
   // higher of them [m], over the old placement, then over the new (lift-then-step); 0: none.
   double swing_clearance = 0.05;
