@@ -76,6 +76,9 @@ mc::rt::ConfigSchema schema() {
   s.add("timing.force_rate", 300.0, "[N/s]", 1e-6);
   s.add("timing.force_acceleration", 1500.0, "[N/s^2]", 1e-6);
   s.add("timing.time_scale", 1.0, "> 1 slows the motion down", 0.01, 100.0);
+  s.add("timing.single_support_cop_share", 0.25,
+        "on one sole the CoM's acceleration may move the CoP by this share of stance.cop_margin (h a / g); 0: no limit",
+        0.0, 1.0);
   return s;
 }
 
@@ -384,6 +387,7 @@ int run(Service& svc) {
   o.time_limit = cfg.get<double>("time_limit");
   o.com_velocity = cfg.get<double>("timing.com_velocity");
   o.com_acceleration = cfg.get<double>("timing.com_acceleration");
+  o.single_support_cop_share = cfg.get<double>("timing.single_support_cop_share");
   o.hip_velocity = cfg.get<double>("timing.hip_velocity");
   o.hip_acceleration = cfg.get<double>("timing.hip_acceleration");
   o.joint_velocity = cfg.get<double>("timing.joint_velocity");

@@ -84,10 +84,7 @@ struct Pipeline {
       processes.push_back(std::make_unique<ChildProcess>(
           std::vector<std::string>{exe, "--lcm-url", url, "--config", write(name, config)}));
     };
-    // The default HOLD at a 5 N residual of eq. (26) stops feet-only plans at their first lift (the
-    // climbs with the handrail stay under it): a known gap of the controller in single support
-    // (issue 16's note), not of the pipeline this test is about.
-    start(MC_WHOLE_BODY_CTRL, "ctrl", "follow_plans: true\nmax_qp_residual: 30\n");
+    start(MC_WHOLE_BODY_CTRL, "ctrl", "follow_plans: true\n");
     start(MC_MODEL_PUBLISHER, "models", "urdf: " + urdf + "\nrate: 5\n");
     start(MC_SURFACE_MAPPER, "mapper", "multipliers: ''\nobstacles: {enabled: false}\n");
     // No distortion: the test's camera needs no calibration (the mapper has no multipliers).
