@@ -7,7 +7,8 @@ max_state_age: 0.05       # [s] self filter: the robot's state within this of th
 max_camera_speed: 3.0     # [m/s] faster between two frames: the pose jumped, the frame is skipped
 max_camera_turn_rate: 6.0 # [rad/s]
 segmentation: {normal_window: 7, flood_angle: 0.10, min_cluster_fraction: 0.01, max_tilt: 0.35}
-map: {bins: 72, gain: 0.2, match_distance: 0.25, match_angle: 0.25, max_correction: 0.25}
+map: {bins: 72, gain: 0.2, match_distance: 0.25, match_angle: 0.25, max_correction: 0.25,
+      drift_floor: 0.01, drift_per_metre: 0.02}  # [m], [m/m]: how far the odometry may be off
 obstacles:
   enabled: true
   every: 3                # insert every 3rd frame (10 Hz)

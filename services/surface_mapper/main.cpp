@@ -48,6 +48,8 @@ mc::rt::ConfigSchema schema() {
   s.add("map.match_distance", 0.25, "[m] centroids closer may match", 0.001);
   s.add("map.match_angle", 0.25, "[rad] normals closer may match", 0.001, 3.14);
   s.add("map.max_correction", 0.25, "[m] and [rad]: a larger alignment is refused", 0.001);
+  s.add("map.drift_floor", 0.01, "[m] and [rad]: an alignment may take the camera this far from its odometry", 0.0);
+  s.add("map.drift_per_metre", 0.02, "... plus this much per metre the camera travelled", 0.0);
   s.add("obstacles.enabled", true, "fill and publish OBSTACLE_MAP");
   s.add("obstacles.every", int64_t{3}, "insert every n-th frame into the grid", 1.0, 1000.0);
   s.add("obstacles.publish_every", int64_t{15}, "publish OBSTACLE_MAP every n-th frame", 1.0, 1000.0);
@@ -341,6 +343,8 @@ int main(int argc, char** argv) {
         map.match_distance = c.get<double>("map.match_distance");
         map.match_angle = c.get<double>("map.match_angle");
         map.max_correction = c.get<double>("map.max_correction");
+        map.drift_floor = c.get<double>("map.drift_floor");
+        map.drift_per_metre = c.get<double>("map.drift_per_metre");
         mc::ObstacleGridParams grid;
         grid.resolution = c.get<double>("obstacles.resolution");
         const std::vector<double> size = c.get<std::vector<double>>("obstacles.size");

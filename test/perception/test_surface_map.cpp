@@ -26,13 +26,20 @@ Pose camera_at(double x, double yaw) {
   return test::head_camera_at(x, 0, yaw);
 }
 
+// A pose source known to be centimetres off within a frame (the tests of the alignment itself).
+SurfaceMapParams poor_odometry() {
+  SurfaceMapParams p;
+  p.drift_floor = 0.2;
+  return p;
+}
+
 std::vector<Surface> stairs_seen_from(const Pose& true_pose) {
   return {rectangle(0.25, 0.47, -0.35, 0.35, 0.05, true_pose), rectangle(0.47, 0.69, -0.35, 0.35, 0.10, true_pose),
           rectangle(0.69, 0.91, -0.35, 0.35, 0.15, true_pose), rectangle(1.2, 1.6, 0.5, 0.9, 0.3, true_pose)};
 }
 
 TEST(SurfaceMap, AlignsAFrameWhosePoseJumpedAndKeepsTheIds) {
-  SurfaceMap map;
+  SurfaceMap map(poor_odometry());
   const Pose p0 = camera_at(0, 0);
   map.update(stairs_seen_from(p0), p0, 0);
   ASSERT_EQ(map.surfaces().size(), 4u);
@@ -104,7 +111,7 @@ TEST(SurfaceMap, PiecesOfOneSurfaceAreOneAndSeparateStonesStayApart) {
 }
 
 TEST(SurfaceMap, OnePlaneSeenInPartCorrectsOnlyHeightAndTilt) {
-  SurfaceMap map;
+  SurfaceMap map(poor_odometry());
   const Pose p0 = camera_at(0, 0);
   map.update({rectangle(-1, 2, -1, 1, 0.0, p0, false)}, p0, 0);  // the floor, cut by the image border
   // The robot moved 0.05 m; the pose says 0.08 m, 2 cm too high and 0.02 rad of yaw off.
@@ -120,6 +127,28 @@ TEST(SurfaceMap, OnePlaneSeenInPartCorrectsOnlyHeightAndTilt) {
   EXPECT_NEAR(est.p.x(), reported.p.x(), 1e-6);
   EXPECT_NEAR(est.p.y(), reported.p.y(), 1e-6);
   EXPECT_NEAR(Eigen::AngleAxisd(est.R.transpose() * reported.R).angle(), 0, 1e-6);
+}
+
+// Bad matches (a tread occluded by the one before it passes for whole, its centroid 0.1 m short
+// of the true one) would pull an exact odometry along the stairs; the alignment may move the
+// camera at most drift_floor + drift_per_metre * (distance travelled) from it, so the map stays.
+TEST(SurfaceMap, AnAlignmentFarFromTheOdometryIsRefused) {
+  SurfaceMap map;
+  const Pose p0 = camera_at(0, 0);
+  map.update(stairs_seen_from(p0), p0, 0);
+  const Pose p1 = camera_at(0.1, 0);  // exact
+  std::vector<Surface> seen = stairs_seen_from(p1);
+  for (Surface& s : seen) s.centroid += p1.R.transpose() * Vec3(-0.1, 0, 0);  // every match 0.1 m short
+  const MapUpdate u = map.update(seen, p1, 1);
+  EXPECT_FALSE(u.aligned);
+  EXPECT_NE(u.note.find("from its odometry"), std::string::npos) << u.note;
+  EXPECT_NEAR((map.world_T_camera().p - p1.p).norm(), 0, 1e-9);
+  // The same frame with an odometry allowed 0.2 m of error: aligned onto the bad matches.
+  SurfaceMap loose(poor_odometry());
+  loose.update(stairs_seen_from(p0), p0, 0);
+  const MapUpdate v = loose.update(seen, p1, 1);
+  EXPECT_TRUE(v.aligned) << v.note;
+  EXPECT_GT((loose.world_T_camera().p - p1.p).norm(), 0.05);
 }
 
 // Distance of q from the boundary of the rectangle [x0, x1] x [y0, y1] (in x, y).
@@ -138,7 +167,7 @@ TEST_P(SurfaceMapDrift, CameraPathOverTheStairsKeepsEdgesWithinOneCentimetre) {
   test::PerceptionScene ps = test::PerceptionScene::load(cfg, "stairs_paper");
   const PinholeCamera cam = PinholeCamera::from_fov(640, 480, test::kXtionHfov);
   SurfaceSegmenter seg;
-  SurfaceMap map;
+  SurfaceMap map(poor_odometry());  // its pose random-walks 5 mm a frame, far beyond the default budget
   DepthRenderer renderer;
   std::mt19937 rng(GetParam());
   std::normal_distribution<double> step(0.0, 1.0);

@@ -74,6 +74,8 @@ std::string SurfaceMapParams::check() const {
     e << "max_iterations must be >= 1";
   else if (!(max_correction > 0))
     e << "max_correction must be > 0";
+  else if (!(drift_floor >= 0) || !(drift_per_metre >= 0))
+    e << "drift_floor and drift_per_metre must be >= 0";
   else if (const std::string a = alignment.check(); !a.empty())
     e << "alignment: " << a;
   return e.str();
@@ -87,6 +89,13 @@ void SurfaceMap::clear() {
   surfaces_.clear();
   initialised_ = false;
   next_id_ = 1;
+  travelled_ = 0;
+}
+
+void SurfaceMap::rebase(const Pose& world_T_camera) {
+  last_world_T_camera_ = world_T_camera;
+  odometry_map_T_world_ = map_T_camera_ * world_T_camera.inverse();  // the estimate now counts as no drift
+  travelled_ = 0;
 }
 
 // Do two surfaces lie in one plane: normals within match_angle, each centroid within match_offset
@@ -188,12 +197,17 @@ MapUpdate SurfaceMap::update(const std::vector<Surface>& surfaces, const Pose& w
     world_T_map_ = world_T_camera;
     map_T_camera_ = Pose();
     last_world_T_camera_ = world_T_camera;
+    odometry_map_T_world_ = world_T_map_.inverse();
+    travelled_ = 0;
     initialised_ = true;
   } else {
     // Prediction: the last estimate moved by the camera's motion between the frames' poses.
     map_T_camera_ = map_T_camera_ * (last_world_T_camera_.inverse() * world_T_camera);
+    travelled_ += (world_T_camera.p - last_world_T_camera_.p).norm();
     last_world_T_camera_ = world_T_camera;
   }
+  const Pose odometry = odometry_map_T_world_ * world_T_camera;  // map frame
+  const double drift_budget = params_.drift_floor + params_.drift_per_metre * travelled_;
   // Observations in the camera frame.
   std::vector<Observation> cam_obs;
   for (const Surface& s : surfaces) {
@@ -235,9 +249,17 @@ MapUpdate SurfaceMap::update(const std::vector<Surface>& surfaces, const Pose& w
       const Pose& T = a.correction;
       const Pose total = T * up.correction;  // the frame's correction so far, bounded as a whole
       const double angle = Eigen::AngleAxisd(total.R).angle();
-      if (total.p.norm() > params_.max_correction || angle > params_.max_correction) {
+      const Pose drift = (T * map_T_camera_) * odometry.inverse();  // from the odometry's pose
+      const double drift_angle = Eigen::AngleAxisd(drift.R).angle();
+      const bool too_large = total.p.norm() > params_.max_correction || angle > params_.max_correction;
+      if (too_large || drift.p.norm() > drift_budget || drift_angle > drift_budget) {
         std::ostringstream note;
-        note << "alignment of " << total.p.norm() << " m, " << angle << " rad refused: camera pose trusted";
+        if (too_large)
+          note << "alignment of " << total.p.norm() << " m, " << angle << " rad refused: camera pose trusted";
+        else
+          note << "alignment refused: it would put the camera " << drift.p.norm() << " m, " << drift_angle
+               << " rad from its odometry (at most " << drift_budget << " after " << travelled_
+               << " m travelled): camera pose trusted";
         up.note = note.str();
         // Back to the prediction, and its matches.
         map_T_camera_ = up.correction.inverse() * map_T_camera_;

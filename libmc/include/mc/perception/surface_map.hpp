@@ -3,7 +3,8 @@
 // the camera's motion since (from the frames' poses), matched to the map by centroid proximity,
 // and, with at least three matches, aligned by the rigid transform that best maps them onto the
 // map's (map_alignment.hpp: centroids of whole views, planes and normals of all), matching again
-// until the matches no longer change. Matched or overlapping surfaces are fused (also a second
+// until the matches no longer change; an alignment farther from the odometry than its drift
+// budget is refused (bad matches, not odometry error). Matched or overlapping surfaces are fused (also a second
 // piece of a matched one, and map surfaces that grew into each other in one plane): centroid and
 // normal by a 1/5 low-pass, boundaries by angular bins about the centroid keeping the farthest
 // point per bin (a surface already seen whole takes boundary points only from frames aligned in
@@ -30,6 +31,13 @@ struct SurfaceMapParams {
                                  // alignment needs 3; planes and normals align what they observe)
   int max_iterations = 8;        // match-align rounds per frame
   double max_correction = 0.25;  // [m] and [rad]: a larger alignment is refused (bad matches)
+  // The odometry (the frames' poses) drifts slowly: an alignment that would take the camera
+  // further from it than drift_floor + drift_per_metre * (distance the camera travelled) [m, and
+  // rad for the rotation] is refused (bad matches: a tread occluded by the one before it passes
+  // for whole and its centroid pulls the frame along the stairs; on a 0.6 m walk the map drifted
+  // 0.2 m). Set them to the odometry's error: a robot's kinematic odometry, a SLAM's pose.
+  double drift_floor = 0.01;
+  double drift_per_metre = 0.02;
   AlignmentWeights alignment;
   std::string check() const;
 };
@@ -65,7 +73,7 @@ class SurfaceMap {
   void clear();
   // The camera pose source jumped (relocalised): the motion of the next frames is taken from
   // `world_T_camera` on, the map's estimate of the camera stays.
-  void rebase(const Pose& world_T_camera) { last_world_T_camera_ = world_T_camera; }
+  void rebase(const Pose& world_T_camera);
 
   bool empty() const { return surfaces_.empty() && !initialised_; }
   // The map in the world frame (the first frame's pose defines it).
@@ -93,6 +101,8 @@ class SurfaceMap {
   std::vector<MapSurface> surfaces_;
   bool initialised_ = false;
   Pose world_T_map_, map_T_camera_, last_world_T_camera_;
+  Pose odometry_map_T_world_;  // where the odometry alone puts the camera: this * world_T_camera
+  double travelled_ = 0;       // [m] by the camera since the first frame (or the last rebase)
   int64_t next_id_ = 1;
 };
 
