@@ -40,6 +40,7 @@ mc_script_test(udp.depth_images_30hz_no_loss integration/udp_depth.sh TIMEOUT 60
 mc_script_test(tools.logger_logplayer_replay integration/log_replay.sh TIMEOUT 120)
 # mc up/down share the supervisor state directory: never run two at once.
 mc_script_test(tools.process_manager integration/process_manager.sh TIMEOUT 120 RUN_SERIAL TRUE)
+mc_script_test(tools.replay_check integration/replay_check.sh TIMEOUT 400 RUN_SERIAL TRUE)
 mc_script_test(tools.cli_and_service_errors integration/cli_errors.sh TIMEOUT 60)
 mc_script_test(tools.recorder_reports_a_full_disk integration/recorder.sh TIMEOUT 60)
 mc_script_test(tools.echo_json_lines integration/echo.sh TIMEOUT 60)

@@ -3,6 +3,9 @@
 
   channels.py CHANNELS_YAML published-by SERVICE   channels SERVICE publishes, one per line
   channels.py CHANNELS_YAML exclude-regex SERVICE  a GLib regex matching every other channel
+  channels.py CHANNELS_YAML outputs-regex SERVICE  the channels SERVICE alone publishes (replay --check)
+  channels.py CHANNELS_YAML shared SERVICE         those it publishes with others (neither fed nor compared)
+  channels.py CHANNELS_YAML inputs-regex SERVICE   every channel it does not publish, but MC_STATUS
 """
 import re
 import sys
@@ -26,6 +29,16 @@ def main():
         print("\n".join(names))
     elif query == "exclude-regex":
         print("^(?!(?:" + "|".join(re.escape(n) for n in names) + ")$).*$")
+    elif query in ("outputs-regex", "inputs-regex", "shared"):
+        # a channel others publish too cannot be told apart in a log: neither fed nor compared
+        own = [n for n in channels if channels[n]["publishers"] == [service]]
+        shared = [n for n in channels if service in channels[n]["publishers"] and n not in own]
+        if query == "outputs-regex":
+            print("^(" + "|".join(re.escape(n) for n in own) + ")$")
+        elif query == "shared":
+            print(" ".join(shared))
+        else:
+            print("^(?!(?:" + "|".join(re.escape(n) for n in own + shared + ["MC_STATUS"]) + ")$).*$")
     else:
         sys.exit(f"unknown query {query}")
 

@@ -16,8 +16,10 @@ A profile:
 Usage: launch.py --root R --build B --state S --logs L --lcm-url URL [--record] PROFILE.yaml
 """
 import argparse
+import hashlib
 import os
 import shlex
+import time
 import sys
 
 import yaml
@@ -45,6 +47,17 @@ def find_executable(build, command, profile):
 def env_line(env):
     # supervisor: KEY="value",KEY2="value2"; % must be doubled
     return ",".join(f'{k}="{str(v).replace(chr(34), "")}"'.replace("%", "%%") for k, v in env.items())
+
+
+def config_hashes(root, args):
+    """{path: sha256} of the files given to --config (relative paths are the repo's)."""
+    out = {}
+    for flag, value in zip(args, args[1:]):
+        if flag == "--config":
+            path = os.path.join(root, str(value))
+            if os.path.isfile(path):
+                out[str(value)] = hashlib.sha256(open(path, "rb").read()).hexdigest()
+    return out
 
 
 def main():
@@ -84,7 +97,7 @@ def main():
 
     programs = []
     if a.record:
-        logfile = os.path.join(a.logs, "mc-%Y%m%d-%H%M%S.lcmlog")
+        logfile = os.path.join(a.logs, time.strftime("mc-%Y%m%d-%H%M%S.lcmlog"))
         # lcm-logger under watch: its failure (a full disk) is an ERROR on MC_STATUS (mc status)
         recorder = find_executable(a.build, "mc_recorder", a.profile)
         cmd = [recorder, "--name", "lcm_logger", "--lcm-url", a.lcm_url]
@@ -95,8 +108,14 @@ def main():
             if not isinstance(exclude, list) or any(c not in known for c in exclude):
                 fail(a.profile, f"record_exclude must list channels of config/channels.yaml, not {exclude}")
             cmd += ["--channels", "^(" + "|".join(c for c in known if c not in exclude) + ")$"]
+        # ahead of the services in the CPU: a logger starved for a second by a lockstep run on 2
+        # cores let its LCM queue overflow and the recording lost messages (lowering a nice value
+        # needs root)
+        if os.geteuid() == 0:
+            cmd = ["nice", "-n", "-10"] + cmd
         programs.append(("lcm_logger", " ".join(shlex.quote(x) for x in cmd + [logfile]), {}, True))
     names = set()
+    manifest = {}
     for i, s in enumerate(services):
         where = f"services[{i}]"
         if not isinstance(s, dict):
@@ -116,6 +135,14 @@ def main():
             fail(a.profile, f"{name}: 'args' must be a list")
         cmd = " ".join(shlex.quote(str(x)) for x in [exe, "--name", name] + args)
         programs.append((name, cmd, s.get("environment") or {}, bool(s.get("autorestart", True))))
+        manifest[name] = {"command": [exe, "--name", name] + [str(x) for x in args],
+                          "configs": config_hashes(a.root, args)}
+    if a.record:
+        # how each service was started, beside the log: `mc replay LOG --only NAME --check` starts
+        # NAME the same way (and says when a config file has changed since)
+        with open(logfile + ".services.yaml", "w") as f:
+            f.write(f"# the services of the run recorded in {os.path.basename(logfile)}, from {a.profile}\n")
+            yaml.safe_dump({"profile": a.profile, "root": a.root, "services": manifest}, f, sort_keys=False)
 
     for priority, (name, cmd, env, autorestart) in enumerate(programs, start=1):
         full_env = dict(common_env)

@@ -37,6 +37,10 @@ mc::rt::ConfigSchema schema() {
   s.add("map.min_observations", int64_t{2}, "a surface seen in fewer frames is not used", 1.0, 1e6);
   s.add("map.affordances", std::vector<std::string>{"handrail"}, "SCENE shapes kept in map mode when present");
   s.add("queue", int64_t{4}, "requests waiting at most; more are refused", 1.0, 1000.0);
+  s.add("start_lead", 0.1,
+        "[s] of state time between a plan's publication and its start (whole_body_plan_t.start_utime): room for its "
+        "delivery",
+        0.0, 10.0);
   s.add("max_state_age", 0.0, "[s] refuse to plan from an older EST_ROBOT_STATE; 0 = any age", 0.0);
   s.add("time_limit", 30.0, "[s] default wall-clock budget of a plan", 0.1, 3600.0);
   s.add("max_time_limit", 120.0, "[s] a request's time_limit is capped to this", 0.1, 3600.0);
@@ -90,6 +94,7 @@ struct Job {
   std::shared_ptr<mc::CollisionChecker> checker;
   mc::PlanTask task;
   mc::SequencePlanOptions options;
+  int64_t state_utime = 0;  // of the EST_ROBOT_STATE planned from
 };
 
 struct Planner {
@@ -99,6 +104,7 @@ struct Planner {
   std::string task_dir;
   size_t max_queue = 4;
   double max_state_age = 0, max_time_limit = 120;
+  int64_t start_lead_us = 100000;  // a plan starts this long after the latest state time at its publication
 
   std::shared_ptr<const mc::Model> model;
   std::string model_hash;
@@ -120,6 +126,9 @@ struct Planner {
   std::string reported_progress;
 
   explicit Planner(Service& s) : svc(s) {}
+
+  // When whole_body_ctrl is to start a plan published now: in state time, after a lead.
+  int64_t start_time() const { return state->has() ? state->get().utime + start_lead_us : 0; }
 
   void on_model(const mc::robot_model_t& m) {
     if (model && m.content_hash == model_hash) return;
@@ -159,7 +168,7 @@ struct Planner {
 
   mc::whole_body_plan_t answer(const mc::contact_plan_request_t& r, int8_t status, const std::string& message) const {
     mc::whole_body_plan_t p{};
-    p.utime = mc::rt::wall_utime();
+    p.utime = r.utime;  // a time from the messages: a replay answers the same
     p.request_id = r.request_id;
     p.status = status;
     p.message = message.substr(0, 4096);
@@ -199,7 +208,7 @@ struct Planner {
     if (r.mode == mc::contact_plan_request_t::LAST_PLAN) {  // the last plan again, unchanged
       if (!has_last_plan) return refuse(r, "LAST_PLAN: no plan has been made yet");
       mc::whole_body_plan_t again = last_plan;
-      again.utime = mc::rt::wall_utime();
+      again.start_utime = start_time();
       svc.log().info("request " + std::to_string(r.request_id) + ": plan " + std::to_string(again.request_id) +
                      " sent again");
       svc.publish(mc::channels::WHOLE_BODY_PLAN, again);
@@ -232,6 +241,7 @@ struct Planner {
     }
     Job job;
     job.request = r;
+    job.state_utime = state->get().utime;
     job.model = model;
     job.model_hash = model_hash;
     job.checker = job_checker;
@@ -317,7 +327,8 @@ struct Planner {
       msg = answer(current.request, mc::whole_body_plan_t::FAILED, std::string("internal error: ") + e.what());
     }
     const bool ok = plan.ok && msg.status == mc::whole_body_plan_t::OK;
-    msg.utime = mc::rt::wall_utime();
+    msg.utime = current.state_utime;
+    msg.start_utime = ok ? start_time() : 0;
     msg.request_id = current.request.request_id;
     msg.model_hash = current.model_hash;
     const std::string id = "request " + std::to_string(current.request.request_id);
@@ -344,6 +355,7 @@ int run(Service& svc) {
   if (std::error_code ec; !std::filesystem::is_directory(p.task_dir, ec))
     throw std::runtime_error("config key 'task_dir': no directory " + p.task_dir);
   p.max_queue = static_cast<size_t>(cfg.get<int64_t>("queue"));
+  p.start_lead_us = static_cast<int64_t>(cfg.get<double>("start_lead") * 1e6);
   const std::string terrain = cfg.get<std::string>("terrain");
   if (terrain != "scene" && terrain != "map")
     throw std::runtime_error("config key 'terrain': '" + terrain + "' is neither scene nor map");

@@ -35,6 +35,10 @@ mc::rt::ConfigSchema schema() {
   s.add("queue", std::string("latest"), "latest (drop frames while busy) or all (every frame, in order)");
   s.add("max_queue", int64_t{64}, "frames held at most with queue: all (the oldest is dropped)", 1.0, 10000.0);
   s.add("max_state_age", 0.05, "[s] the self filter uses the robot's state within this of the image time", 0.0);
+  s.add("state_history", 2.0,
+        "[s] of EST_ROBOT_STATE kept to find the state of an image (a camera rendering behind the state, in "
+        "lockstep, delivers images this late)",
+        0.01, 60.0);
   s.add("self_filter.padding", 0.03, "[m] the robot's shapes inflated by this are taken out of the images", 0.0, 0.5);
   s.add("self_filter.dilate", int64_t{2}, "[px] and the pixels this close to them", 0.0, 50.0);
   s.add("max_camera_speed", 3.0, "[m/s] a camera pose moving faster between frames jumped: the frame is skipped", 0.01);
@@ -379,7 +383,8 @@ int main(int argc, char** argv) {
 
         std::shared_ptr<const mc::Model> model;
         std::string model_hash;
-        std::deque<mc::robot_state_t> states;  // the last ~0.2 s, for the state nearest an image
+        std::deque<mc::robot_state_t> states;  // the last state_history seconds, for the state nearest an image
+        const auto state_history_us = static_cast<int64_t>(c.get<double>("state_history") * 1e6);
         const double max_state_age = c.get<double>("max_state_age");
         svc.subscribe<mc::robot_model_t>(
             mc::channels::ROBOT_MODEL, [&](const mc::robot_model_t& m, const mc::rt::Received&) {
@@ -395,7 +400,8 @@ int main(int argc, char** argv) {
             mc::channels::EST_ROBOT_STATE, [&](const mc::robot_state_t& s, const mc::rt::Received&) {
               if (!states.empty() && s.utime < states.back().utime) states.clear();  // a new run
               states.push_back(s);
-              while (states.size() > 1 && states.back().utime - states.front().utime > 200000) states.pop_front();
+              while (states.size() > 1 && states.back().utime - states.front().utime > state_history_us)
+                states.pop_front();
             });
         svc.subscribe<mc::depth_image_t>(
             mc::channels::CAMERA_DEPTH, [&](const mc::depth_image_t& m, const mc::rt::Received&) {

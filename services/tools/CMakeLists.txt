@@ -15,3 +15,6 @@ target_link_libraries(mc_capability_map PRIVATE mc_steps mc_model_file mc_capabi
 
 add_executable(mc_recorder mc_recorder.cpp)
 target_link_libraries(mc_recorder PRIVATE mc_runtime)
+
+add_executable(mc_replay_feed mc_replay_feed.cpp)
+target_link_libraries(mc_replay_feed PRIVATE mc_lcmtypes)

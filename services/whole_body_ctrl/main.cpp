@@ -4,6 +4,7 @@
 // The modes and safety rules are mc::Supervisor's (libmc/include/mc/control/supervisor.hpp);
 // this adapter decodes messages for it, publishes what it commands and reports mode changes.
 #include <chrono>
+#include <optional>
 
 #include "mc/contact_plan_request_t.hpp"
 #include "mc/control/supervisor.hpp"
@@ -47,7 +48,10 @@ mc::rt::ConfigSchema schema() {
   s.add("resume_plan", true,
         "once balancing after a start, ask the planner for its last plan and resume it where the robot is");
   s.add("follow_plans", true, "execute WHOLE_BODY_PLANs (false: balance only, plans are ignored)");
-  s.add("status_every", int64_t{10}, "CONTROLLER_STATUS every N ticks", 1.0, 100000.0);
+  s.add("status_period", 0.01,
+        "[s] of state time between CONTROLLER_STATUS messages (by the states' time, not their count: a lost "
+        "state does not shift the ones after it)",
+        1e-6, 100.0);
   return s;
 }
 
@@ -70,12 +74,18 @@ struct Controller {
   mc::PlausibilityLimits plausible;
   static constexpr int64_t kLastPlanRequest = -1;  // request id of the LAST_PLAN request after a start
   bool resume_plan = true, asked_last_plan = false, awaiting_last_plan = false;
-  int status_every = 10;
+  int64_t status_period_us = 10000, status_slot = -1;
   bool follow_plans = true;
   std::shared_ptr<const mc::Model> model;
   std::string model_hash;
   std::unique_ptr<mc::Supervisor> supervisor;
-  int64_t tick = 0;
+  struct Pending {  // a plan waiting for its start_utime
+    mc::SequencePlan plan;
+    int64_t request_id = 0, start_utime = 0;
+    bool resuming = false;
+  };
+  std::optional<Pending> pending;
+  int64_t last_state_utime = 0;
 
   explicit Controller(Service& s) : svc(s) {}
 
@@ -103,12 +113,22 @@ struct Controller {
     const std::string name = "plan " + std::to_string(p.request_id);
     if (!follow_plans) return svc.log().info(name + " ignored (follow_plans: false)");
     if (!supervisor) return svc.report(name + " refused: no ROBOT_MODEL yet");
-    const mc::convert::DecodedPlan d = mc::convert::to_plan(*model, p);
+    mc::convert::DecodedPlan d = mc::convert::to_plan(*model, p);
     if (!d.error.empty()) return svc.report(name + " refused: " + d.error);
-    // the plan the planner made last, asked for after a start: the robot may be part of the way
-    if (const std::string err =
-            resuming ? supervisor->resume(d.plan, p.request_id) : supervisor->follow(d.plan, p.request_id);
-        !err.empty())
+    // Started at its start_utime in state time, not on arrival: the same tick in a replay.
+    if (p.start_utime > last_state_utime) {
+      pending = Pending{std::move(d.plan), p.request_id, p.start_utime, resuming};
+      return;
+    }
+    if (p.start_utime > 0)
+      svc.log().info(name + " arrived " + std::to_string((last_state_utime - p.start_utime) / 1000) +
+                     " ms after its start time: started now (a replay may start it at another tick)");
+    start(d.plan, p.request_id, resuming);
+  }
+
+  // the plan the planner made last, asked for after a start: the robot may be part of the way
+  void start(const mc::SequencePlan& plan, int64_t id, bool resuming) {
+    if (const std::string err = resuming ? supervisor->resume(plan, id) : supervisor->follow(plan, id); !err.empty())
       return svc.report(resuming ? err + "; balancing where the robot is" : err);
     report_mode();
   }
@@ -126,6 +146,13 @@ struct Controller {
 
   void on_state(const mc::robot_state_t& m) {
     if (!supervisor) return;
+    if (m.utime < last_state_utime) pending.reset();  // time went back: a new run
+    last_state_utime = m.utime;
+    if (pending && m.utime >= pending->start_utime) {
+      Pending p = std::move(*pending);
+      pending.reset();
+      start(p.plan, p.request_id, p.resuming);
+    }
     const auto t0 = std::chrono::steady_clock::now();
     if (const std::string err = mc::convert::check_joints(*model, m); !err.empty())
       return svc.report("EST_ROBOT_STATE refused: " + err);
@@ -158,7 +185,10 @@ struct Controller {
     c.position = c.velocity = c.kp = c.kd = std::vector<double>(static_cast<size_t>(model->nq()), 0.0);
     svc.publish(mc::channels::ROBOT_COMMAND, c);
     const double compute = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
-    if (++tick % status_every == 0) publish_status(m.utime, out, compute);
+    if (const int64_t slot = m.utime / status_period_us; slot != status_slot) {
+      status_slot = slot;
+      publish_status(m.utime, out, compute);
+    }
   }
 
   void publish_status(int64_t utime, const mc::ControlTick& out, double compute) {
@@ -220,7 +250,7 @@ int run(Service& svc) {
   c.plausible.max_base_distance = cfg.get<double>("plausible.max_base_distance");
   c.plausible.velocity_factor = cfg.get<double>("plausible.velocity_factor");
   c.grasp_target = cfg.get<std::string>("grasp_target");
-  c.status_every = static_cast<int>(cfg.get<int64_t>("status_every"));
+  c.status_period_us = std::max<int64_t>(1, static_cast<int64_t>(cfg.get<double>("status_period") * 1e6 + 0.5));
   c.follow_plans = cfg.get<bool>("follow_plans");
   c.resume_plan = cfg.get<bool>("resume_plan");
   svc.subscribe<mc::robot_model_t>(mc::channels::ROBOT_MODEL,

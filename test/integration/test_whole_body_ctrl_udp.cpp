@@ -76,7 +76,7 @@ void balance_and_push(const std::string& url, const std::string& scene, const st
   Client client(url);
   const std::string urdf = std::string(MC_CONFIG_DIR) + "/robots/toro/toro.urdf";
   ChildProcess ctrl(
-      {MC_WHOLE_BODY_CTRL, "--lcm-url", url, "--config", write("ctrl", "status_every: 10\nmax_state_age: 0.005\n")});
+      {MC_WHOLE_BODY_CTRL, "--lcm-url", url, "--config", write("ctrl", "status_period: 0.01\nmax_state_age: 0.005\n")});
   ChildProcess models(
       {MC_MODEL_PUBLISHER, "--lcm-url", url, "--config", write("models", "urdf: " + urdf + "\nrate: 5\n")});
   ChildProcess sim({MC_BULLET_SIM, "--lcm-url", url, "--config",
@@ -151,7 +151,7 @@ std::vector<uint8_t> lockstep_state_at_one_second(const std::string& url, bool r
   if (record)
     logger = std::make_unique<ChildProcess>(
         std::vector<std::string>{"/usr/bin/lcm-logger", "--lcm-url=" + url, "--quiet", log});
-  ChildProcess ctrl({MC_WHOLE_BODY_CTRL, "--lcm-url", url, "--config", write("ctrl", "status_every: 10\n")});
+  ChildProcess ctrl({MC_WHOLE_BODY_CTRL, "--lcm-url", url, "--config", write("ctrl", "status_period: 0.01\n")});
   ChildProcess models(
       {MC_MODEL_PUBLISHER, "--lcm-url", url, "--config", write("models", "urdf: " + urdf + "\nrate: 5\n")});
   ChildProcess sim({MC_BULLET_SIM, "--lcm-url", url, "--config",
@@ -223,7 +223,7 @@ TEST(WholeBodyCtrlUdp, DampsOnLateStatesAndRefusesAPlanForAnotherRobotSayingWhy)
   const std::string url = "udpm://239.255.76.67:7783?ttl=0";
   Client client(url);
   const std::string urdf = std::string(MC_CONFIG_DIR) + "/robots/toro/toro.urdf";
-  ChildProcess ctrl({MC_WHOLE_BODY_CTRL, "--lcm-url", url, "--config", write("ctrl_late", "status_every: 1\n")});
+  ChildProcess ctrl({MC_WHOLE_BODY_CTRL, "--lcm-url", url, "--config", write("ctrl_late", "status_period: 0.001\n")});
   ChildProcess models(
       {MC_MODEL_PUBLISHER, "--lcm-url", url, "--config", write("models_late", "urdf: " + urdf + "\nrate: 5\n")});
   ChildProcess sim({MC_BULLET_SIM, "--lcm-url", url, "--config",
