@@ -90,4 +90,4 @@ log=$(comm -13 <(echo "$before" | sort) <(ls "$LOGS"/*.lcmlog | sort) | tail -n 
 "$BUILD/services/tools/mc_report" "$log" "$OUT" | tee -a "$OUT/summary.txt"
 echo
 echo "demo report: $OUT/index.html (plots and CSV files in $OUT)"
-echo "replay it:   scripts/mc replay $log --only whole_body_ctrl   (with the live service running)"
+echo "check it:    scripts/mc replay $log --only whole_body_ctrl --check   (the controller fed the log's inputs: identical?)"
