@@ -70,6 +70,32 @@ TEST(Collision, ContactSurfacesFollowTheConfiguredTolerances) {
   EXPECT_DOUBLE_EQ(checker.surface_tolerance(), 0.015);
 }
 
+// A sole stands on a box's upper face only: a toe 5 mm short of the next step's riser (within
+// the 1 cm tolerance of the box) stands on the tread, not on the step ahead; on a ramp (a box
+// tilted 0.3 rad) the sole stands on the tilted face.
+TEST(Collision, ASoleStandsOnTopFacesNotOnARiserItIsNear) {
+  const Model& m = toro();
+  Obstacle ramp = box("ramp", Vec3(3, 0, 0), Vec3(1, 1, 0.2));
+  ramp.pose.R = Eigen::AngleAxisd(-0.3, Vec3::UnitY()).toRotationMatrix();
+  CollisionChecker checker(m,
+                           {box("tread", Vec3(0.39, 0, 0.075), Vec3(0.28, 1, 0.15)),
+                            box("step_2", Vec3(0.67, 0, 0.15), Vec3(0.28, 1, 0.30)), ramp},
+                           Configuration::neutral(m));
+  checker.set_contact_tolerances(0.01, 0.05);
+  Pose sole;
+  sole.p = Vec3(0.425, 0, 0.15);  // the toe (x + 0.1) 5 mm short of the riser at x = 0.53
+  checker.set_sole_rectangle(Eigen::Vector2d(-0.1, -0.05), Eigen::Vector2d(0.1, 0.05));
+  const auto on = checker.contact_surfaces(sole, true);
+  ASSERT_EQ(on.size(), 1u);
+  EXPECT_EQ(checker.obstacles()[static_cast<size_t>(on[0])].name, "tread");
+  EXPECT_EQ(checker.obstacles_near(sole.p + Vec3(0.1, 0, 0), 0.01).size(), 2u) << "the riser is that near";
+  // on the ramp's upper face, 0.1 m (half its thickness) along its tilted normal from its centre
+  Pose up;
+  up.R = ramp.pose.R;
+  up.p = ramp.pose.p + ramp.pose.R * Vec3(0, 0, 0.1);
+  EXPECT_EQ(checker.contact_surfaces(up, true).size(), 1u);
+}
+
 TEST(Collision, AllowedContactsAreNotReported) {
   const Model& m = toro();
   Configuration c = Configuration::neutral(m);

@@ -185,6 +185,25 @@ std::string CollisionChecker::describe(const CollisionDistance& p) const {
   return buf;
 }
 
+std::vector<int> CollisionChecker::contact_surfaces(const Vec3& point, bool unilateral) const {
+  std::vector<int> out = obstacles_near(point, unilateral ? surface_tolerance_ : grasp_tolerance_);
+  if (!unilateral) return out;
+  out.erase(std::remove_if(out.begin(), out.end(),
+                           [&](int i) {
+                             const Obstacle& o = obstacles_[static_cast<size_t>(i)];
+                             if (o.type != Obstacle::Type::kBox) return false;
+                             // the box's axis nearest to the world's up, and the point's height along it
+                             int k = 0;
+                             for (int a = 1; a < 3; ++a)
+                               if (std::fabs(o.pose.R(2, a)) > std::fabs(o.pose.R(2, k))) k = a;
+                             const double up = o.pose.R(2, k) >= 0 ? 1.0 : -1.0;
+                             const double along = up * (o.pose.inverse() * point)[k];
+                             return along < 0.5 * o.size[k] - surface_tolerance_;
+                           }),
+            out.end());
+  return out;
+}
+
 std::vector<int> CollisionChecker::contact_surfaces(const Pose& contact, bool unilateral) const {
   std::vector<int> out = contact_surfaces(contact.p, unilateral);
   if (!unilateral || (sole_min_.array() >= sole_max_.array()).any()) return out;

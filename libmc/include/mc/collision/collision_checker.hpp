@@ -49,9 +49,10 @@ class CollisionChecker {
   // The obstacles a contact at `point` holds on: within surface_tolerance of a sole
   // (unilateral), within grasp_tolerance of a grasp point (the rail's axis is inside the closed
   // gripper, its surface a rail radius away). The planner's config sets both.
-  std::vector<int> contact_surfaces(const Vec3& point, bool unilateral) const {
-    return obstacles_near(point, unilateral ? surface_tolerance_ : grasp_tolerance_);
-  }
+  // A sole stands on a box's upper face only: a toe within the tolerance of the next step's riser
+  // does not stand on that step (the IK then let the foot into the riser, and the path planner
+  // refused the stance).
+  std::vector<int> contact_surfaces(const Vec3& point, bool unilateral) const;
   // The same for a contact frame: a sole holds on what is near its centre or any corner of the
   // sole's rectangle (set_sole_rectangle: the foot's own, not a stance's CoP bounds), so a sole
   // whose centre is just off a surface's edge still stands on it; a grasp on what is near its point.
