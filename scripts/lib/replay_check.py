@@ -56,25 +56,22 @@ def main():
         types[name] = getattr(importlib.import_module(f"{package}.{type_name}"), type_name)
         wall[name] = set(channels[name].get("wall_clock") or [])
 
+    # the recorded outputs, and the utimes of the inputs the log holds (every message type starts
+    # with utime, after the 8-byte fingerprint): a recorded output whose input the log lacks
+    # cannot be replayed
+    shared = [n for n, info in channels.items() if service in info["publishers"] and n not in own]
     recorded = {n: [] for n in own}
+    input_utimes = set()
     started = False
     for channel, _, data in log_events(recorded_log):
         if not started:
             started = channel == "MC_STATUS" and types["MC_STATUS"].decode(data).name == service
         elif channel in recorded:
             recorded[channel].append(data)
+        elif channel not in shared and channel != "MC_STATUS" and len(data) >= 16:
+            input_utimes.add(int.from_bytes(data[8:16], "big", signed=True))
     if not started:
         sys.exit(f"mc replay --check: {recorded_log} holds no heartbeat of {service}: it was not running")
-    # the utimes of the inputs the log holds (every message type starts with utime, after the
-    # 8-byte fingerprint): a recorded output whose input the log lacks cannot be replayed
-    shared = [n for n, info in channels.items() if service in info["publishers"] and n not in own]
-    input_utimes = set()
-    started = False
-    for channel, _, data in log_events(recorded_log):
-        if not started:
-            started = channel == "MC_STATUS" and types["MC_STATUS"].decode(data).name == service
-        elif channel not in own and channel not in shared and channel != "MC_STATUS" and len(data) >= 16:
-            input_utimes.add(int.from_bytes(data[8:16], "big", signed=True))
     replayed = {n: [] for n in own}
     for channel, _, data in log_events(replayed_log):
         if channel in replayed:
