@@ -113,7 +113,11 @@ std::vector<mc::Surface> tiles(const Pose& world_T_camera, int i0, int i1, int j
 }
 
 double map_update_median_ms() {
-  mc::SurfaceMap base;
+  // the pose below is deliberately centimetres off: an odometry allowed that error (drift_floor),
+  // so that the timed update aligns, the work it measures
+  mc::SurfaceMapParams poor_odometry;
+  poor_odometry.drift_floor = 0.2;
+  mc::SurfaceMap base(poor_odometry);
   const Pose p0 = camera_at(0, 0, 0);
   base.update(tiles(p0, 0, 10, 0, 6), p0, 0);
   require(base.surfaces().size() >= 50, "the map holds " + std::to_string(base.surfaces().size()) + " surfaces");
