@@ -74,5 +74,7 @@ target_include_directories(mc_perception PUBLIC include)
 target_include_directories(mc_perception SYSTEM PRIVATE ${OPENCV_INCLUDE_DIR})
 target_link_libraries(mc_perception PUBLIC mc_model PRIVATE ${OPENCV_IMGPROC_LIBRARY} ${OPENCV_CORE_LIBRARY})
 # Per-pixel loops: let the compiler vectorise them (GCC's -O2 keeps to its cheapest cost model; sqrt
-# only vectorises when it need not set errno).
-target_compile_options(mc_perception PRIVATE $<$<NOT:$<CONFIG:Debug>>:-O3> -fno-math-errno -fno-trapping-math)
+# only vectorises when it need not set errno; float sums only where `omp simd` allows reordering them:
+# -fopenmp-simd reads those pragmas and needs no OpenMP runtime).
+target_compile_options(mc_perception PRIVATE $<$<NOT:$<CONFIG:Debug>>:-O3> -fno-math-errno -fno-trapping-math
+                                             -fopenmp-simd)

@@ -6,7 +6,10 @@ max_queue: 64
 max_state_age: 0.05       # [s] self filter: the robot's state within this of the image
 max_camera_speed: 3.0     # [m/s] faster between two frames: the pose jumped, the frame is skipped
 max_camera_turn_rate: 6.0 # [rad/s]
-segmentation: {normal_window: 7, flood_angle: 0.10, min_cluster_fraction: 0.01, max_tilt: 0.35}
+segmentation:             # steps 3-4 on the image downsampled by analysis_scale (1: the paper's full resolution,
+                          # with normal_window 7, normal_offset 3, flood_angle 0.10)
+  {analysis_scale: 2, normal_window: 3, normal_offset: 2, flood_angle: 0.12, min_cluster_fraction: 0.01,
+   max_tilt: 0.35}
 map: {bins: 72, gain: 0.2, match_distance: 0.25, match_angle: 0.25, max_correction: 0.25,
       drift_floor: 0.01, drift_per_metre: 0.02}  # [m], [m/m]: how far the odometry may be off
 obstacles:

@@ -43,8 +43,12 @@ mc::rt::ConfigSchema schema() {
   s.add("self_filter.dilate", int64_t{2}, "[px] and the pixels this close to them", 0.0, 50.0);
   s.add("max_camera_speed", 3.0, "[m/s] a camera pose moving faster between frames jumped: the frame is skipped", 0.01);
   s.add("max_camera_turn_rate", 6.0, "[rad/s] likewise for its rotation", 0.01);
-  s.add("segmentation.normal_window", int64_t{7}, "[px] box of the normals' means (odd)", 3.0, 31.0);
-  s.add("segmentation.flood_angle", 0.10, "[rad] Alg. 1: neighbours' normals within this", 0.01, 1.5);
+  s.add("segmentation.analysis_scale", int64_t{2},
+        "normals and the flood fill on the image downsampled by this (1, 2 or 4; 1: full resolution)", 1.0, 4.0);
+  s.add("segmentation.normal_window", int64_t{3}, "[analysis px] box of the normals' means (odd)", 3.0, 31.0);
+  s.add("segmentation.normal_offset", int64_t{2}, "[analysis px] from a pixel to the means its tangents join", 1.0,
+        15.0);
+  s.add("segmentation.flood_angle", 0.12, "[rad] Alg. 1: neighbours' normals within this", 0.01, 1.5);
   s.add("segmentation.min_cluster_fraction", 0.01, "of the image's pixels, for a cluster of interest", 1e-5, 0.5);
   s.add("segmentation.max_tilt", 0.35, "[rad] of a support surface from horizontal", 0.01, 1.5);
   s.add("map.bins", int64_t{72}, "angular bins of a fused boundary", 8.0, 4096.0);
@@ -337,7 +341,9 @@ int main(int argc, char** argv) {
       schema(), argc, argv, [](Service& svc) {
         const mc::rt::Config& c = svc.config();
         mc::SegmentationParams seg;
+        seg.analysis_scale = static_cast<int>(c.get<int64_t>("segmentation.analysis_scale"));
         seg.normal_window = static_cast<int>(c.get<int64_t>("segmentation.normal_window"));
+        seg.normal_offset = static_cast<int>(c.get<int64_t>("segmentation.normal_offset"));
         seg.flood_angle = c.get<double>("segmentation.flood_angle");
         seg.min_cluster_fraction = c.get<double>("segmentation.min_cluster_fraction");
         seg.max_tilt = c.get<double>("segmentation.max_tilt");

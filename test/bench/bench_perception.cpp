@@ -1,8 +1,10 @@
 // Perception (Sec. II) on 640 x 480 frames of the simulated Xtion, noise and distortion on, one
 // thread (OpenCV's included). BENCH:
 //  - a frame through SurfaceSegmenter::segment (CLAMS multipliers learned beforehand), median and
-//    p95, and PCL's organized plane extraction (pcl_plane_baseline.hpp) on the same frames;
-//  - Hoover's correct detections and the edge errors over every scene (perception_eval.hpp);
+//    p95 and each step's median, and PCL's organized plane extraction (pcl_plane_baseline.hpp) on
+//    the same frames; the same with every step at full resolution (analysis_scale 1);
+//  - Hoover's correct detections and the edge errors over every scene (perception_eval.hpp), with
+//    the defaults and at full resolution;
 //  - SurfaceMap::update of a frame seeing 10 surfaces of a 60-surface map from a pose 3 cm and
 //    0.03 rad off (the alignment runs);
 //  - the simulated camera: rendering (scene and robot) and the sensor model of one frame.
@@ -155,21 +157,37 @@ int main() {
   require(frames.size() >= 60, "only " + std::to_string(frames.size()) + " frames");
 
   mc::SurfaceSegmenter seg;
+  // Every step at the frame's resolution (the defaults run normals and flood fill at half): the
+  // figure without that choice, timed on the same frames.
+  mc::SegmentationParams full;
+  full.analysis_scale = 1;
+  full.normal_window = 7;
+  full.normal_offset = 3;
+  full.flood_angle = 0.10;
+  mc::SurfaceSegmenter seg_full(full);
   mc::test::PclPlaneBaseline pcl;
   std::vector<mc::Surface> surfaces;
   std::vector<mc::test::PclPlane> planes;
   seg.segment(cam, frames[0].mm.data(), 0.001, frames[0].up, &mult, surfaces);  // warm up
   pcl.extract(cam, frames[0].mm.data(), 0.001, planes);
-  std::vector<double> ours, theirs;
+  std::vector<double> ours, theirs, ours_full;
+  std::vector<mc::SegmentationTimes> stages;
   size_t pcl_planes = 0;
   for (int pass = 0; pass < 4; ++pass) {
     for (const Frame& f : frames) {
       auto t0 = Clock::now();
       seg.segment(cam, f.mm.data(), 0.001, f.up, &mult, surfaces);
       ours.push_back(ms_since(t0));
+      stages.push_back(seg.times());
       t0 = Clock::now();
       pcl.extract(cam, f.mm.data(), 0.001, planes);
       theirs.push_back(ms_since(t0));
+      if (pass == 1) {  // one pass is plenty for a median
+        std::vector<mc::Surface> full_surfaces;
+        t0 = Clock::now();
+        seg_full.segment(cam, f.mm.data(), 0.001, f.up, &mult, full_surfaces);
+        ours_full.push_back(ms_since(t0));
+      }
       if (pass) continue;
       if (std::getenv("MC_BENCH_VERBOSE"))
         std::fprintf(stderr, "%s: %zu surfaces in %.1f ms, PCL %zu planes in %.1f ms\n", f.name.c_str(),
@@ -187,8 +205,24 @@ int main() {
   const double our_median = quantile(ours, 0.5), pcl_median = quantile(theirs, 0.5);
   std::printf("BENCH perception_frame_640x480_median %.3f ms\n", our_median);
   std::printf("BENCH perception_frame_640x480_p95 %.3f ms\n", quantile(ours, 0.95));
+  // Where the frame's time goes: each step's median.
+  auto stage = [&](const char* name, double mc::SegmentationTimes::*field) {
+    std::vector<double> v;
+    for (const auto& st : stages) v.push_back(st.*field);
+    std::printf("BENCH perception_step_%s_median %.3f ms\n", name, quantile(v, 0.5));
+  };
+  stage("convert", &mc::SegmentationTimes::convert);
+  stage("undistort", &mc::SegmentationTimes::undistort);
+  stage("smooth", &mc::SegmentationTimes::smooth);
+  stage("back_project", &mc::SegmentationTimes::back_project);
+  stage("normals", &mc::SegmentationTimes::normals);
+  stage("flood", &mc::SegmentationTimes::flood);
+  stage("grow", &mc::SegmentationTimes::grow);
+  stage("boundary", &mc::SegmentationTimes::boundary);
   std::printf("BENCH pcl_plane_extraction_640x480_median %.3f ms\n", pcl_median);
   std::printf("BENCH perception_frame_speedup_vs_pcl %.2f x\n", pcl_median / our_median);
+  std::printf("BENCH perception_frame_full_resolution_median %.3f ms\n", quantile(ours_full, 0.5));
+  std::printf("BENCH perception_frame_full_resolution_speedup_vs_pcl %.2f x\n", pcl_median / quantile(ours_full, 0.5));
 
   int truth = 0, correct = 0;
   std::vector<double> edges;
@@ -200,6 +234,15 @@ int main() {
   require(truth > 0 && !edges.empty(), "no ground-truth regions scored");
   std::printf("BENCH perception_hoover_correct %.1f %%\n", 100.0 * correct / truth);
   std::printf("BENCH perception_edge_error_p95 %.2f mm\n", 1e3 * quantile(edges, 0.95));
+  truth = correct = 0;
+  edges.clear();
+  for (const auto& s : mc::test::score_scenes(cfg, sensor, &mult, full)) {
+    truth += s.hoover.ground_truth;
+    correct += s.hoover.correct;
+    edges.insert(edges.end(), s.edge_errors.begin(), s.edge_errors.end());
+  }
+  std::printf("BENCH perception_hoover_correct_full_resolution %.1f %%\n", 100.0 * correct / truth);
+  std::printf("BENCH perception_edge_error_p95_full_resolution %.2f mm\n", 1e3 * quantile(edges, 0.95));
 
   std::printf("BENCH map_update_median %.4f ms\n", map_update_median_ms());
   std::printf("BENCH camera_sim_frame_640x480_median %.3f ms\n", quantile(sim_ms, 0.5));

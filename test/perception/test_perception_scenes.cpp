@@ -101,6 +101,44 @@ TEST(DepthCalibration, UndistortedPlanesAreFlatter) {
   }
 }
 
+TEST(DepthCalibration, TheDenseMultipliersAreTheModelsAtEveryPixelAndDepth) {
+  // apply() (precomputed planes, blocks of one bin, two bins or more) against multiplier() at
+  // every pixel of a frame whose depths cross the bin edges; and the counts overload against
+  // converting first.
+  const DepthMultipliers& m = multipliers();
+  const PinholeCamera cam = PinholeCamera::from_fov(640, 480, test::kXtionHfov);
+  auto ps = test::PerceptionScene::load(kConfig, "stairs_building");
+  ps.pose_robot(Vec3::Zero(), 0.2);
+  DepthView view;
+  DepthRenderer().render(cam, ps.camera_pose, ps.primitives, view);
+  std::vector<uint16_t> mm;
+  DepthSensorModel().apply(cam, view, 3, 0.001, mm);
+  Image<float> converted, fused;
+  converted.resize(cam.width, cam.height);
+  for (size_t i = 0; i < mm.size(); ++i) converted.data[i] = static_cast<float>(mm[i]) * 0.001f;
+  const Image<float> measured = converted;
+  m.apply(converted);
+  m.apply(mm.data(), 0.001, fused);
+  ASSERT_EQ(fused.width, cam.width);
+  EXPECT_EQ(fused.data, converted.data);  // the same operations: bit for bit
+  int crossing = 0;
+  for (int v = 0; v < cam.height; ++v)
+    for (int u = 0; u < cam.width; ++u) {
+      const float z = measured(u, v);
+      if (z <= 0) {
+        EXPECT_EQ(converted(u, v), 0.0f);
+        continue;
+      }
+      crossing += std::fabs(z - 1.5f) < 0.05f || std::fabs(z - 2.5f) < 0.05f;
+      // float planes against the double model: a few parts in 10^7
+      ASSERT_NEAR(converted(u, v), z * m.multiplier(u, v, z), 1e-6 * z) << u << ", " << v;
+    }
+  EXPECT_GT(crossing, 1000) << "the frame crosses the bin edges at 1.5 and 2.5 m";
+  Image<float> small;
+  small.resize(320, 240);
+  EXPECT_THROW(m.apply(small), std::invalid_argument);
+}
+
 TEST(DepthCalibration, SurvivesASaveAndLoad) {
   const std::string path = testing::TempDir() + "/multipliers.txt";
   multipliers().save(path, "test");

@@ -59,28 +59,90 @@ Frame render(const std::vector<RenderPrimitive>& prims, const Pose& pose, bool n
 
 const RenderPrimitive kGround = box(Vec3(0, 0, -0.05), Vec3(20, 20, 0.1), 0);
 
+// The defaults (normals of the analysis image, half the resolution) and the paper's full
+// resolution (its 7 x 7 box, offset 3).
+SegmentationParams full_resolution() {
+  SegmentationParams p;
+  p.analysis_scale = 1;
+  p.normal_window = 7;
+  p.normal_offset = 3;
+  return p;
+}
+
 TEST(Normals, OfATiltedPlaneAreWithinAFractionOfADegree) {
   // A ramp tilted by 0.3 rad about y filling the view.
   const Mat3 R = Eigen::AngleAxisd(-0.3, Vec3::UnitY()).toRotationMatrix();
   // Depth in 0.1 mm counts: rounding to 1 mm leaves terraces that tilt normals by up to
   // 0.5 mm / (2 * normal_offset pixels) ~ 1 deg at 2 m.
   const Frame f = render({box(Vec3(1.5, 0, -0.05), Vec3(20, 20, 0.1), 0, R)}, head_camera(1.0), false, 0.0001);
-  SurfaceSegmenter seg;
-  std::vector<Surface> s;
-  seg.segment(f.cam, f.depth.data(), f.unit, f.up(), nullptr, s);
-  const Vec3 n_true = f.pose.R.transpose() * R.col(2);
-  std::vector<double> err;
-  const NormalImage& N = seg.normals();
-  for (size_t i = 0; i < N.valid.size(); ++i)
-    if (N.valid.data[i])
-      err.push_back(std::acos(std::min(1.0, Vec3(N.nx.data[i], N.ny.data[i], N.nz.data[i]).dot(n_true))));
-  ASSERT_GT(err.size(), 0.9 * f.cam.pixels());
-  std::sort(err.begin(), err.end());
-  // 0.05 mm rounding over tangents of 6 pixels (1.5-2 cm): a few thousandths of a radian.
-  EXPECT_LT(err[err.size() / 2], 0.002);
-  EXPECT_LT(err[err.size() * 99 / 100], 0.005);
-  ASSERT_EQ(s.size(), 1u);
-  EXPECT_LT(std::acos(s[0].normal.dot(n_true)), 0.002);
+  for (const SegmentationParams& p : {SegmentationParams{}, full_resolution()}) {
+    SurfaceSegmenter seg(p);
+    std::vector<Surface> s;
+    seg.segment(f.cam, f.depth.data(), f.unit, f.up(), nullptr, s);
+    const Vec3 n_true = f.pose.R.transpose() * R.col(2);
+    std::vector<double> err;
+    const NormalImage& N = seg.normals();
+    ASSERT_EQ(N.scale(), p.analysis_scale);
+    ASSERT_EQ(N.valid.width, f.cam.width / p.analysis_scale);
+    for (size_t i = 0; i < N.valid.size(); ++i)
+      if (N.valid.data[i])
+        err.push_back(std::acos(std::min(1.0, Vec3(N.nx.data[i], N.ny.data[i], N.nz.data[i]).dot(n_true))));
+    ASSERT_GT(err.size(), 0.9 * N.valid.size()) << "scale " << p.analysis_scale;
+    std::sort(err.begin(), err.end());
+    // 0.05 mm rounding over tangents of 6-8 pixels (1.5-3 cm): a few thousandths of a radian.
+    EXPECT_LT(err[err.size() / 2], 0.002) << "scale " << p.analysis_scale;
+    EXPECT_LT(err[err.size() * 99 / 100], 0.005) << "scale " << p.analysis_scale;
+    ASSERT_EQ(s.size(), 1u);
+    EXPECT_LT(std::acos(s[0].normal.dot(n_true)), 0.002);
+  }
+}
+
+TEST(AnalysisImage, ItsCameraSeesTheBlockCentresAlongTheSameRays) {
+  const PinholeCamera cam = PinholeCamera::from_fov(640, 480, 1.0);
+  PinholeCamera off = cam;
+  off.cx = 300.25, off.cy = 250.75, off.fy = 1.02 * cam.fx;
+  for (const PinholeCamera& c : {cam, off})
+    for (int s : {2, 4}) {
+      const PinholeCamera d = c.downsampled(s);
+      EXPECT_EQ(d.width, c.width / s);
+      EXPECT_EQ(d.height, c.height / s);
+      for (int i : {0, 7, d.width - 1}) {
+        const double centre = s * i + 0.5 * (s - 1);  // of block i in full pixels
+        EXPECT_NEAR((i - d.cx) / d.fx, (centre - c.cx) / c.fx, 1e-12);
+        EXPECT_NEAR((i - d.cy) / d.fy, (centre - c.cy) / c.fy, 1e-12);
+      }
+    }
+}
+
+TEST(AnalysisImage, BlocksAcrossADepthEdgeOrAHoleHaveNoDepth) {
+  // 8 x 4 pixels: columns 0-2 at 1 m, 3-7 at 1.5 m (an edge inside block 1), a hole at (6, 2).
+  Image<float> depth;
+  depth.resize(8, 4);
+  for (int v = 0; v < 4; ++v)
+    for (int u = 0; u < 8; ++u) depth(u, v) = u < 3 ? 1.0f : 1.5f;
+  depth(6, 2) = 0;
+  depth(0, 0) = 1.004f;  // noise within flood_depth_a + flood_depth_b z^2 = 1 cm
+  const SegmentationParams p;
+  Image<float> half;
+  downsample_depth(depth, 2, p, half);
+  ASSERT_EQ(half.width, 4);
+  ASSERT_EQ(half.height, 2);
+  EXPECT_FLOAT_EQ(half(0, 0), (1.004f + 3.0f) / 4);
+  EXPECT_EQ(half(1, 0), 0.0f);  // 1 m and 1.5 m
+  EXPECT_FLOAT_EQ(half(2, 0), 1.5f);
+  EXPECT_EQ(half(3, 1), 0.0f);  // the hole
+  EXPECT_FLOAT_EQ(half(2, 1), 1.5f);
+  // Back to the full image: a block's label on its pixels that have a return.
+  Image<int32_t> coarse, labels;
+  coarse.resize(4, 2, 0);
+  coarse(3, 1) = 5;
+  coarse(0, 0) = 2;
+  upsample_labels(coarse, 2, depth, labels);
+  EXPECT_EQ(labels(0, 0), 2);
+  EXPECT_EQ(labels(1, 1), 2);
+  EXPECT_EQ(labels(7, 3), 5);
+  EXPECT_EQ(labels(6, 2), 0) << "no return";
+  EXPECT_EQ(labels(2, 0), 0);
 }
 
 TEST(FloodFill, SplitsAStepIntoTreadAndGroundAndDropsTheRiser) {
@@ -136,7 +198,7 @@ TEST(RegionGrowing, FillsAHoleTheFloodFillLeft) {
   Image<int32_t> labels;
   std::vector<int> counts;
   std::vector<Vec3> means;
-  flood_fill_labels(cloud, normals, p, labels, counts, means);
+  flood_fill_labels(depth, normals, p, labels, counts, means);
   const std::vector<int> interest = clusters_of_interest(counts, means, f.cam.pixels(), f.up(), p);
   ASSERT_EQ(interest.size(), 1u);
   EXPECT_EQ(labels(cu, cv), 0);
@@ -148,6 +210,38 @@ TEST(RegionGrowing, FillsAHoleTheFloodFillLeft) {
   EXPECT_EQ(filled, hole);
   EXPECT_EQ(grown[0].count, f.cam.pixels());
   EXPECT_NEAR(grown[0].plane.n.dot(f.up()), 1.0, 1e-4);
+}
+
+TEST(RegionGrowing, MeasuringTheAnalysisImagesRunsGivesTheSameClusters) {
+  // A noisy step: the clusters measured on the full label image and on the runs of the analysis
+  // image it was upsampled from grow into the same labels, with the same statistics.
+  const auto step = box(Vec3(1.3, 0, 0.075), Vec3(0.5, 1.2, 0.15), 1);
+  const Frame f = render({kGround, step}, head_camera(0.9), true);
+  SurfaceSegmenter seg;
+  std::vector<Surface> s;
+  seg.segment(f.cam, f.depth.data(), f.unit, f.up(), nullptr, s);
+  ASSERT_GE(seg.clusters().size(), 2u);
+  Image<int32_t> a, b;
+  upsample_labels(seg.flood_labels(), 2, seg.depth(), a);
+  b = a;
+  const SegmentationParams p;
+  const std::vector<Cluster> by_pixels = grow_regions(seg.cloud(), seg.normals(), seg.clusters(), p, f.up(), a);
+  const std::vector<Cluster> by_blocks =
+      grow_regions(seg.cloud(), seg.normals(), seg.clusters(), p, f.up(), seg.flood_labels(), 2, b);
+  EXPECT_EQ(a.data, b.data);
+  EXPECT_EQ(a.data, seg.labels().data) << "as the segmenter grew them";
+  ASSERT_EQ(by_pixels.size(), by_blocks.size());
+  for (size_t c = 0; c < by_pixels.size(); ++c) {
+    const Cluster &x = by_pixels[c], &y = by_blocks[c];
+    EXPECT_EQ(x.count, y.count);
+    EXPECT_EQ(x.u0, y.u0);
+    EXPECT_EQ(x.u1, y.u1);
+    EXPECT_EQ(x.v0, y.v0);
+    EXPECT_EQ(x.v1, y.v1);
+    EXPECT_NEAR(x.plane.n.dot(y.plane.n), 1.0, 1e-12);
+    EXPECT_NEAR(x.plane.d, y.plane.d, 1e-9);
+    EXPECT_NEAR((x.sum / x.weight - y.sum / y.weight).norm(), 0.0, 1e-9);  // the same sums, another order
+  }
 }
 
 TEST(Boundary, OfABlockTopIsItsRectangle) {
@@ -193,6 +287,9 @@ TEST(SurfaceSegmenter, RefusesBadInputWithTheReason) {
   EXPECT_THROW(seg.segment(PinholeCamera(), d.data(), 0.001, Vec3(0, 0, 2), nullptr, s), std::invalid_argument);
   SegmentationParams bad;
   bad.normal_window = 4;
+  EXPECT_THROW(SurfaceSegmenter{bad}, std::invalid_argument);
+  bad = {};
+  bad.analysis_scale = 3;  // not a power of two: NormalImage::at shifts
   EXPECT_THROW(SurfaceSegmenter{bad}, std::invalid_argument);
 }
 

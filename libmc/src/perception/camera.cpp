@@ -15,6 +15,18 @@ PinholeCamera PinholeCamera::from_fov(int width, int height, double horizontal_f
   return c;
 }
 
+PinholeCamera PinholeCamera::downsampled(int scale) const {
+  PinholeCamera c = *this;
+  c.width = width / scale;
+  c.height = height / scale;
+  c.fx = fx / scale;
+  c.fy = fy / scale;
+  // block i's centre is pixel coordinate scale i + (scale - 1) / 2
+  c.cx = (cx + 0.5) / scale - 0.5;
+  c.cy = (cy + 0.5) / scale - 0.5;
+  return c;
+}
+
 std::string PinholeCamera::check() const {
   std::ostringstream err;
   if (width < 8 || height < 8 || width > 4096 || height > 4096)

@@ -95,14 +95,23 @@ void DepthMultipliers::apply(Image<float>& depth) const {
   if (depth.width != width_ || depth.height != height_)
     throw std::invalid_argument("depth multipliers are for " + std::to_string(width_) + "x" + std::to_string(height_) +
                                 " images, not " + std::to_string(depth.width) + "x" + std::to_string(depth.height));
+  apply_blocks(nullptr, 0.0f, depth.data.data());
+}
+
+void DepthMultipliers::apply(const uint16_t* counts, double unit, Image<float>& depth) const {
+  depth.reshape(width_, height_);  // written whole below
+  apply_blocks(counts, static_cast<float>(unit), depth.data.data());
+}
+
+void DepthMultipliers::apply_blocks(const uint16_t* counts, float unit, float* z) const {
   const int nb = static_cast<int>(bins_.size());
-  const size_t n = depth.size();
+  const size_t n = static_cast<size_t>(width_) * height_;
   const float* lo = bin_lo_.data();
   const float* scale = bin_scale_.data();
   const float* dense = dense_.data();
-  float* z = depth.data.data();
   // Blocks of pixels whose depths share a bin (most of them: depth varies slowly) take the
-  // vectorised loop; a block across bins takes the pixel-by-pixel one.
+  // vectorised loop; a block across bins takes the pixel-by-pixel one. With `counts`, each block
+  // is converted to metres first, into z, where the rest of the block's work finds it in cache.
   constexpr size_t kBlock = 16;
   auto bin_of = [&](float zi) {
     int bin = 0;
@@ -116,15 +125,38 @@ void DepthMultipliers::apply(Image<float>& depth) const {
     const float* m = dense + static_cast<size_t>(bin) * n + i;
     z[i] = zi * (m[0] + t * (m[n] - m[0]));  // 0 stays 0
   };
+  auto convert = [&](size_t i, size_t len) {
+    if (!counts) return;
+    const uint16_t* __restrict in = counts + i;
+    float* __restrict out = z + i;
+    for (size_t k = 0; k < len; ++k) out[k] = static_cast<float>(in[k]) * unit;
+  };
   size_t i = 0;
   for (; i + kBlock <= n; i += kBlock) {
+    convert(i, kBlock);
     float zmin = 1e30f, zmax = 0;  // over the returns (0, no return, stays 0 in any bin)
+#pragma omp simd reduction(min : zmin) reduction(max : zmax)
     for (size_t k = 0; k < kBlock; ++k) {
       const float zk = z[i + k];
       zmin = std::min(zmin, zk > 0 ? zk : 1e30f), zmax = std::max(zmax, zk);
     }
-    const int bin = bin_of(zmax);
-    if (bin != bin_of(zmin)) {
+    if (zmax == 0) continue;  // no return in the block: it stays 0
+    const int bin = bin_of(zmax), low = bin_of(zmin);
+    if (bin == low + 1) {  // across one bin's edge (a surface at that depth): the bin per pixel, vectorised
+      const float edge = lo[bin], l0 = lo[low], s0 = scale[low], l1 = lo[bin], s1 = scale[bin];
+      const float* __restrict m0 = dense + static_cast<size_t>(low) * n + i;
+      const float* __restrict m1 = m0 + n;
+      const float* __restrict m2 = m1 + n;
+      float* __restrict out = z + i;
+      for (size_t k = 0; k < kBlock; ++k) {
+        const bool upper = out[k] > edge;
+        const float a = upper ? m1[k] : m0[k], b = upper ? m2[k] : m1[k];
+        const float t = std::clamp((out[k] - (upper ? l1 : l0)) * (upper ? s1 : s0), 0.0f, 1.0f);
+        out[k] *= a + t * (b - a);
+      }
+      continue;
+    }
+    if (bin != low) {
       for (size_t k = 0; k < kBlock; ++k) pixel(i + k);
       continue;
     }
@@ -137,6 +169,7 @@ void DepthMultipliers::apply(Image<float>& depth) const {
       out[k] *= m0[k] + t * (m1[k] - m0[k]);
     }
   }
+  convert(i, n - i);
   for (; i < n; ++i) pixel(i);
 }
 

@@ -1,6 +1,8 @@
 // Sec. II-A, step 4: Alg. 1, the flood fill on depth and normal differences with an open list,
 // then the clusters of interest.
+#include <algorithm>
 #include <cmath>
+#include <stdexcept>
 
 #include "mc/perception/segmentation.hpp"
 
@@ -28,12 +30,14 @@ void adjacency_row(const Thresholds& t, const float* __restrict za, const float*
 
 }  // namespace
 
-int flood_fill_labels(const OrganizedCloud& cloud, const NormalImage& normals, const SegmentationParams& p,
+int flood_fill_labels(const Image<float>& depth, const NormalImage& normals, const SegmentationParams& p,
                       Image<int32_t>& labels, std::vector<int>& counts, std::vector<Vec3>& mean_normals) {
-  const int w = cloud.z.width, h = cloud.z.height;
+  const int w = depth.width, h = depth.height;
+  if (normals.valid.width != w || normals.valid.height != h)
+    throw std::invalid_argument("flood fill: the depth and normal images differ in size");
   const size_t n = static_cast<size_t>(w) * h;
   labels.resize(w, h, 0);
-  const float* z = cloud.z.data.data();
+  const float* z = depth.data.data();
   const float* nx = normals.nx.data.data();
   const float* ny = normals.ny.data.data();
   const float* nz = normals.nz.data.data();
@@ -128,6 +132,28 @@ std::vector<int> clusters_of_interest(const std::vector<int>& counts, const std:
     if (counts[l] >= min_count && mean_normals[l].dot(up) >= cos_tilt) out.push_back(static_cast<int>(l));
   }
   return out;
+}
+
+void upsample_labels(const Image<int32_t>& coarse, int scale, const Image<float>& depth, Image<int32_t>& labels) {
+  const int w = depth.width, h = depth.height, cw = coarse.width;
+  labels.reshape(w, h);  // written whole below
+  for (int v = 0; v < h; ++v) {
+    const int j = v / scale;
+    const int32_t* __restrict c = j < coarse.height ? coarse.data.data() + static_cast<size_t>(j) * cw : nullptr;
+    const float* __restrict z = depth.data.data() + static_cast<size_t>(v) * w;
+    int32_t* __restrict out = labels.data.data() + static_cast<size_t>(v) * w;
+    if (scale == 2 && c) {  // the default, unrolled
+      const int n = std::min(w / 2, cw);
+      for (int i = 0; i < n; ++i) {
+        const int32_t l = c[i];
+        out[2 * i] = z[2 * i] > 0 ? l : 0;
+        out[2 * i + 1] = z[2 * i + 1] > 0 ? l : 0;
+      }
+      for (int u = 2 * n; u < w; ++u) out[u] = 0;
+      continue;
+    }
+    for (int u = 0; u < w; ++u) out[u] = c && u / scale < cw && z[u] > 0 ? c[u / scale] : 0;
+  }
 }
 
 }  // namespace mc

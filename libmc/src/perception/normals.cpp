@@ -46,6 +46,7 @@ void estimate_normals(const PinholeCamera& cam, const Image<float>& depth, const
                       NormalImage& normals) {
   const int w = depth.width, h = depth.height;
   normals.resize(w, h);
+  normals.shift = 0;  // of this image
   const cv::Mat z(h, w, CV_32F, const_cast<float*>(depth.data.data()));
   thread_local cv::Mat valid, inv_z, sum_z, count;  // kept between frames: no allocation, no page faults
   cv::threshold(z, valid, 0.0, 1.0, cv::THRESH_BINARY);

@@ -92,8 +92,8 @@ void ObstacleGrid::trace(const Vec3& from, const Vec3& to) {
 int ObstacleGrid::insert(const OrganizedCloud& cloud, const NormalImage& normals, const Image<int32_t>& labels,
                          const std::vector<int32_t>& support_labels, const std::vector<SupportPlane>& support,
                          const Pose& world_T_camera, const std::vector<RenderPrimitive>& robot) {
-  if (labels.width != cloud.z.width || labels.height != cloud.z.height || normals.valid.width != cloud.z.width ||
-      normals.valid.height != cloud.z.height)
+  if (labels.width != cloud.z.width || labels.height != cloud.z.height ||
+      normals.valid.width != cloud.z.width >> normals.shift || normals.valid.height != cloud.z.height >> normals.shift)
     throw std::invalid_argument("obstacle grid: labels, normals and cloud differ in size");
   const double cos_tilt = std::cos(params_.support_tilt);
   const double res = params_.resolution;
@@ -137,8 +137,11 @@ int ObstacleGrid::insert(const OrganizedCloud& cloud, const NormalImage& normals
       bool on_support = std::find(support_labels.begin(), support_labels.end(), label) != support_labels.end();
       // A pixel the segmenter left out but whose normal is that of a support surface and which
       // lies on its plane is a fragment of it; a riser's normal is horizontal.
-      const bool flat = normals.valid(u, v) && std::fabs(world_T_camera.R.row(2).dot(Vec3(
-                                                   normals.nx(u, v), normals.ny(u, v), normals.nz(u, v)))) >= cos_tilt;
+      const size_t ni = normals.at(u, v);
+      const bool flat =
+          normals.valid.data[ni] &&
+          std::fabs(world_T_camera.R.row(2).dot(Vec3(normals.nx.data[ni], normals.ny.data[ni], normals.nz.data[ni]))) >=
+              cos_tilt;
       for (size_t s = 0; !on_support && flat && s < support.size(); ++s) {
         const SupportPlane& sp = support[s];
         const double h = sp.normal.dot(pw - sp.centroid);

@@ -18,15 +18,29 @@ namespace mc {
 
 namespace {
 
+// The median of five (a sorting network's comparisons, no branches).
+double median5(double a, double b, double c, double d, double e) {
+  // Sort (a, b) and (c, d); drop the smaller of the two minima (it has 3 values above it).
+  if (b < a) std::swap(a, b);
+  if (d < c) std::swap(c, d);
+  if (c < a) std::swap(a, c), std::swap(b, d);
+  // Now a <= b, a <= c <= d, and a is out: the median of {b, c, d, e} is the second of them.
+  if (e < b) std::swap(b, e);  // b <= e
+  if (c < b) std::swap(b, c), std::swap(d, e);
+  // b <= c <= d, b <= e: b is out; the median is min(c, e).
+  return std::min(c, e);
+}
+
 Vec3 boundary_point(const PinholeCamera& cam, const OrganizedCloud& cloud, const NormalImage& normals, int u, int v,
-                    const Plane& pl, const SegmentationParams& p) {
+                    const Plane& pl, const SegmentationParams& p, double cos_boundary) {
   const size_t i = static_cast<size_t>(v) * cloud.z.width + u;
   const double z = cloud.z.data[i];
   const Vec3 ray((u - cam.cx) / cam.fx, (v - cam.cy) / cam.fy, 1.0);
   const double den = pl.n.dot(ray);
+  const size_t k = normals.at(u, v);
   const bool faces_elsewhere =
-      normals.valid.data[i] &&
-      Vec3(normals.nx.data[i], normals.ny.data[i], normals.nz.data[i]).dot(pl.n) < std::cos(p.boundary_angle);
+      normals.valid.data[k] &&
+      Vec3(normals.nx.data[k], normals.ny.data[k], normals.nz.data[k]).dot(pl.n) < cos_boundary;
   if (std::fabs(den) > 1e-6 && !faces_elsewhere) {
     const double z_plane = pl.d / den;
     if (std::fabs(z - z_plane) <= p.boundary_a + p.boundary_b * z * z) return ray * z_plane;
@@ -43,7 +57,8 @@ void extract_surfaces(const PinholeCamera& cam, const OrganizedCloud& cloud, con
   const int w = labels.width, h = labels.height;
   surfaces.clear();
   const int32_t* lab = labels.data.data();
-  const int margin = p.normal_offset + 1;  // pixels this close to the border have no normal
+  const double cos_boundary = std::cos(p.boundary_angle);
+  const int margin = (p.normal_offset + 1) * normals.scale();  // pixels this close to the border have no normal
   for (const Cluster& cl : clusters) {
     if (cl.count == 0 || cl.u1 < cl.u0) continue;
     Surface s;
@@ -58,10 +73,11 @@ void extract_surfaces(const PinholeCamera& cam, const OrganizedCloud& cloud, con
     // Outer contour of the cluster's mask (one pixel of padding so that it closes inside the ROI).
     const int rw = cl.u1 - cl.u0 + 3, rh = cl.v1 - cl.v0 + 3;
     cv::Mat mask = cv::Mat::zeros(rh, rw, CV_8U);
+    const int u0 = cl.u0, u1 = cl.u1, label = cl.label;  // locals: the byte stores below alias nothing then
     for (int v = cl.v0; v <= cl.v1; ++v) {
-      const int32_t* row = lab + static_cast<size_t>(v) * w;
-      uint8_t* m = mask.ptr<uint8_t>(v - cl.v0 + 1) + 1 - cl.u0;
-      for (int u = cl.u0; u <= cl.u1; ++u) m[u] = row[u] == cl.label ? 255 : 0;
+      const int32_t* __restrict row = lab + static_cast<size_t>(v) * w;
+      uint8_t* __restrict m = mask.ptr<uint8_t>(v - cl.v0 + 1) + 1 - u0;
+      for (int u = u0; u <= u1; ++u) m[u] = row[u] == label ? 255 : 0;
     }
     std::vector<std::vector<cv::Point>> contours;
     cv::findContours(mask, contours, cv::RETR_EXTERNAL, cv::CHAIN_APPROX_NONE);
@@ -79,7 +95,7 @@ void extract_surfaces(const PinholeCamera& cam, const OrganizedCloud& cloud, con
     for (size_t k = 0; k < m; ++k) {
       const int u = outer[k].x + cl.u0 - 1, v = outer[k].y + cl.v0 - 1;
       if (u <= margin || v <= margin || u >= w - 1 - margin || v >= h - 1 - margin) s.touches_image_border = true;
-      raw[k] = boundary_point(cam, cloud, normals, u, v, pl, p);
+      raw[k] = boundary_point(cam, cloud, normals, u, v, pl, p, cos_boundary);
       pixels[k] = static_cast<uint32_t>(u) | static_cast<uint32_t>(v) << 16;
     }
     // A median of five along the contour, per in-plane coordinate: one pixel whose point went
@@ -87,18 +103,21 @@ void extract_surfaces(const PinholeCamera& cam, const OrganizedCloud& cloud, con
     std::vector<cv::Point2f> flat(m);
     s.boundary_points.resize(m);
     s.boundary_pixels = std::move(pixels);
+    std::vector<double> ca(m), cb(m);  // in-plane coordinates of the raw points
     for (size_t k = 0; k < m; ++k) {
-      double a[5], b[5];
-      const int taps = m >= 5 ? 5 : 1;
-      for (int t = 0; t < taps; ++t) {
-        const Vec3 d = raw[(k + m + t - taps / 2) % m] - s.centroid;
-        a[t] = d.dot(e1);
-        b[t] = d.dot(e2);
+      const Vec3 d = raw[k] - s.centroid;
+      ca[k] = d.dot(e1);
+      cb[k] = d.dot(e2);
+    }
+    for (size_t k = 0; k < m; ++k) {
+      double ak = ca[k], bk = cb[k];
+      if (m >= 5) {
+        const size_t k0 = (k + m - 2) % m, k1 = (k + m - 1) % m, k3 = (k + 1) % m, k4 = (k + 2) % m;
+        ak = median5(ca[k0], ca[k1], ca[k], ca[k3], ca[k4]);
+        bk = median5(cb[k0], cb[k1], cb[k], cb[k3], cb[k4]);
       }
-      std::nth_element(a, a + taps / 2, a + taps);
-      std::nth_element(b, b + taps / 2, b + taps);
-      flat[k] = cv::Point2f(static_cast<float>(a[taps / 2]), static_cast<float>(b[taps / 2]));
-      s.boundary_points[k] = s.centroid + a[taps / 2] * e1 + b[taps / 2] * e2;
+      flat[k] = cv::Point2f(static_cast<float>(ak), static_cast<float>(bk));
+      s.boundary_points[k] = s.centroid + ak * e1 + bk * e2;
     }
     std::vector<cv::Point2f> simple;
     cv::approxPolyDP(flat, simple, p.polygon_tolerance, true);

@@ -17,6 +17,9 @@ struct PinholeCamera {
   // "" when usable, else what is wrong (sizes, non-finite or non-positive focal lengths, ...).
   std::string check() const;
   int pixels() const { return width * height; }
+  // The camera of the image whose pixel (i, j) is the block of scale x scale pixels from
+  // (scale i, scale j): the same rays through the block centres.
+  PinholeCamera downsampled(int scale) const;
 };
 
 }  // namespace mc

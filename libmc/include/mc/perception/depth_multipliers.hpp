@@ -34,12 +34,16 @@ class DepthMultipliers {
   double multiplier(double u, double v, double z) const;
   // z <- M z at every pixel with z > 0.
   void apply(Image<float>& depth) const;
+  // The same on a frame of counts of `unit` metres (0 = no return), converted to metres in the
+  // same pass; `depth` becomes width() x height().
+  void apply(const uint16_t* counts, double unit, Image<float>& depth) const;
 
   // Plain text: a header line, the bin depths, then the values. Errors name the file.
   void save(const std::string& path, const std::string& comment) const;
   static DepthMultipliers load(const std::string& path);
 
  private:
+  void apply_blocks(const uint16_t* counts, float unit, float* z) const;  // counts null: z in place
   int width_ = 0, height_ = 0, cell_ = 8, nx_ = 0, ny_ = 0;
   std::vector<double> bins_;
   std::vector<double> values_;
