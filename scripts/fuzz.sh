@@ -57,6 +57,9 @@ awk -v key="$key" -v hash="$hash" 'BEGIN {
 printf 'capability_map: %s\ncapability_options: %s\nsurfaces: map\n' "$tmp/capability_map.txt" \
   "$ROOT/config/robots/toro/capability.yaml" >"$tmp/step_planner.yaml"
 start step_planner "$BUILD/services/step_planner/step_planner" "$tmp/step_planner.yaml"
+# the viewer on a free port: what it converts for the page must survive any message too
+printf 'port: 0\n' >"$tmp/viewer.yaml"
+start viewer "$BUILD/services/viewer/viewer" "$tmp/viewer.yaml"
 
 heartbeats() { LCM_DEFAULT_URL=$url "$BUILD/services/tools/mc_tool" status --timeout "${1:-2.5}" 2>/dev/null || true; }
 for i in $(seq 1 20); do

@@ -259,3 +259,12 @@ target_compile_definitions(test_e2e_udp PRIVATE MC_CONFIG_DIR="${MC_CONFIG_DIR}"
 add_dependencies(test_e2e_udp bullet_sim step_planner model_publisher contact_planner camera_sim surface_mapper
   whole_body_ctrl mission)
 gtest_discover_tests(test_e2e_udp DISCOVERY_MODE PRE_TEST TEST_PREFIX udp. PROPERTIES TIMEOUT 600 RUN_SERIAL TRUE)
+# The viewer in Debian's headless Chromium, driven by puppeteer-core (services/viewer/web/node_modules).
+find_package(nlohmann_json 3.10 REQUIRED)
+add_executable(test_viewer_udp integration/test_viewer_udp.cpp)
+target_link_libraries(test_viewer_udp PRIVATE mc_lcmtypes mc_model mc_sim nlohmann_json::nlohmann_json GTest::gtest_main)
+target_include_directories(test_viewer_udp PRIVATE support ${PROJECT_SOURCE_DIR}/sim/bullet_sim)
+target_compile_definitions(test_viewer_udp PRIVATE MC_CONFIG_DIR="${MC_CONFIG_DIR}" MC_BUILD_DIR="${PROJECT_BINARY_DIR}"
+  MC_SOURCE_DIR="${PROJECT_SOURCE_DIR}" MC_VIEWER="$<TARGET_FILE:viewer>" MC_MODEL_PUBLISHER="$<TARGET_FILE:model_publisher>")
+add_dependencies(test_viewer_udp viewer model_publisher)
+gtest_discover_tests(test_viewer_udp DISCOVERY_MODE PRE_TEST TEST_PREFIX udp. PROPERTIES TIMEOUT 240 RUN_SERIAL TRUE)

@@ -85,3 +85,12 @@ mc_benchmark(lines bash ${PROJECT_SOURCE_DIR}/scripts/fuzz.sh ${PROJECT_BINARY_D
 get_property(manifest GLOBAL PROPERTY MC_BENCH_MANIFEST)
 list(JOIN manifest "\n" manifest)
 file(GENERATE OUTPUT ${PROJECT_BINARY_DIR}/bench/manifest.txt CONTENT "${manifest}\n")
+# The viewer in headless Chromium (test/viewer/page_info.cjs): frame rate, latency, bytes.
+find_package(nlohmann_json 3.10 REQUIRED)
+add_executable(bench_viewer bench_viewer.cpp)
+target_link_libraries(bench_viewer PRIVATE mc_lcmtypes mc_model mc_sim nlohmann_json::nlohmann_json)
+target_include_directories(bench_viewer PRIVATE ${PROJECT_SOURCE_DIR}/test/support ${PROJECT_SOURCE_DIR}/sim/bullet_sim)
+target_compile_definitions(bench_viewer PRIVATE MC_CONFIG_DIR="${MC_CONFIG_DIR}" MC_BUILD_DIR="${PROJECT_BINARY_DIR}"
+  MC_SOURCE_DIR="${PROJECT_SOURCE_DIR}" MC_VIEWER="$<TARGET_FILE:viewer>" MC_MODEL_PUBLISHER="$<TARGET_FILE:model_publisher>")
+add_dependencies(bench_viewer viewer model_publisher)
+mc_benchmark(lines $<TARGET_FILE:bench_viewer>)

@@ -1,0 +1,162 @@
+// viewer: the pipeline in a browser. Subscribes to what the robot, its map and its plans are
+// and serves a three.js page (web/) over HTTP with a WebSocket stream of them (web_server.hpp);
+// `scripts/mc view` starts it and prints the address. Nothing is published but MC_STATUS.
+#include <chrono>
+#include <cmath>
+#include <cstdio>
+#include <map>
+#include <memory>
+#include <optional>
+
+#include "mc/convert/robot_state.hpp"
+#include "mc/model/kinematics.hpp"
+#include "mc/model/urdf_loader.hpp"
+#include "mc/runtime/service.hpp"
+#include "viewer_json.hpp"
+#include "web_server.hpp"
+
+namespace {
+
+using mc::rt::Service;
+
+int64_t wall_us() {
+  return std::chrono::duration_cast<std::chrono::microseconds>(std::chrono::system_clock::now().time_since_epoch())
+      .count();
+}
+
+mc::rt::ConfigSchema schema() {
+  mc::rt::ConfigSchema s;
+  s.add("bind", std::string("127.0.0.1"), "address the page is served on (127.0.0.1: this machine only)");
+  s.add("port", int64_t{8765}, "TCP port of the page and its WebSocket (0: any free port, see MC_STATUS)", 0.0,
+        65535.0);
+  s.add("web_root", std::string(), "directory of the page ('' = the source tree's services/viewer/web)");
+  s.add("max_state_rate", 60.0, "[Hz] robot states sent to each browser at most (the newest; older are skipped)", 1.0,
+        1000.0);
+  s.add("status_period", 0.5, "[s] of wall time between status updates (heartbeats, controller, mission)", 0.05, 60.0);
+  s.add("plan_points", int64_t{600}, "CoM path points sent of a plan at most", 2.0, 100000.0);
+  s.add("plan_stances", int64_t{40}, "stance ghosts sent of a plan at most", 0.0, 1000.0);
+  return s;
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  return mc::rt::run_service(
+      {"viewer", "Serves a 3D view of the robot, scene, map, plans and status to browsers (HTTP + WebSocket)."},
+      schema(), argc, argv, [](Service& svc) {
+        const mc::rt::Config& c = svc.config();
+        mc::viewer::WebServerOptions web;
+        web.bind = c.get<std::string>("bind");
+        web.port = static_cast<int>(c.get<int64_t>("port"));
+        web.root = c.get<std::string>("web_root").empty() ? std::string(MC_VIEWER_WEB_DIR) : c.path("web_root");
+        web.max_state_rate = c.get<double>("max_state_rate");
+        mc::viewer::WebServer server(web);
+        const std::string url = "http://" + web.bind + ":" + std::to_string(server.port()) + "/";
+        svc.set_state(Service::State::kOk, "serving " + url);
+        std::printf("viewer: %s\n", url.c_str());
+        std::fflush(stdout);
+
+        const int plan_points = static_cast<int>(c.get<int64_t>("plan_points"));
+        const int plan_stances = static_cast<int>(c.get<int64_t>("plan_stances"));
+        std::shared_ptr<const mc::Model> model;
+        std::optional<mc::Data> data;
+        std::string model_hash;
+        std::vector<std::string> joint_names;
+        int64_t last_state_utime = 0;
+        const int64_t state_period_us = static_cast<int64_t>(0.5e6 / web.max_state_rate);  // twice the browsers' rate
+
+        svc.subscribe<mc::robot_model_t>(
+            mc::channels::ROBOT_MODEL, [&](const mc::robot_model_t& m, const mc::rt::Received&) {
+              if (m.content_hash == model_hash) return;
+              model_hash = m.content_hash;
+              server.set_layer("model", mc::viewer::model_json(m));
+              try {
+                model = std::make_shared<const mc::Model>(mc::load_urdf_string(m.urdf, "ROBOT_MODEL " + m.robot_name));
+                data.emplace(*model);
+              } catch (const std::exception& e) {
+                model.reset();
+                data.reset();
+                svc.report(std::string("ROBOT_MODEL: no CoM or ghosts: ") + e.what());
+              }
+            });
+        svc.subscribe<mc::robot_state_t>(
+            mc::channels::EST_ROBOT_STATE, [&](const mc::robot_state_t& s, const mc::rt::Received& r) {
+              // States at twice the browsers' rate by state time (1 kHz from the simulator).
+              if (s.utime >= last_state_utime && s.utime - last_state_utime < state_period_us) return;
+              last_state_utime = s.utime;
+              if (s.joint_name != joint_names) {
+                joint_names = s.joint_name;
+                server.set_layer("joint_names", mc::viewer::joint_names_json(s));
+              }
+              double com[3] = {NAN, NAN, NAN};
+              if (model && mc::convert::check_joints(*model, s).empty()) {
+                const mc::convert::RobotState st = mc::convert::to_state(*model, s);
+                mc::forward_kinematics(*model, *data, st.config);
+                mc::center_of_mass(*model, *data);
+                for (int k = 0; k < 3; ++k) com[k] = data->com[k];
+              }
+              server.set_state(mc::viewer::state_json(s, com, r.receive_utime));
+            });
+        svc.subscribe<mc::scene_t>(mc::channels::SCENE, [&](const mc::scene_t& m, const mc::rt::Received&) {
+          server.set_layer("scene", mc::viewer::scene_json(m));
+        });
+        svc.subscribe<mc::surface_map_t>(mc::channels::SURFACE_MAP,
+                                         [&](const mc::surface_map_t& m, const mc::rt::Received&) {
+                                           server.set_layer("surfaces", mc::viewer::surfaces_json(m));
+                                         });
+        svc.subscribe<mc::obstacle_map_t>(mc::channels::OBSTACLE_MAP,
+                                          [&](const mc::obstacle_map_t& m, const mc::rt::Received&) {
+                                            server.set_layer("obstacles", mc::viewer::obstacles_json(m));
+                                          });
+        svc.subscribe<mc::footstep_plan_t>(mc::channels::FOOTSTEP_PLAN,
+                                           [&](const mc::footstep_plan_t& m, const mc::rt::Received&) {
+                                             server.set_layer("footsteps", mc::viewer::footsteps_json(m));
+                                           });
+        svc.subscribe<mc::whole_body_plan_t>(
+            mc::channels::WHOLE_BODY_PLAN, [&](const mc::whole_body_plan_t& m, const mc::rt::Received&) {
+              const bool same_model = model && m.model_hash == model_hash;
+              server.set_layer("plan",
+                               mc::viewer::plan_json(m, same_model ? model.get() : nullptr, plan_points, plan_stances));
+            });
+        std::optional<mc::controller_status_t> controller;
+        std::optional<mc::mission_status_t> mission;
+        std::map<std::string, std::pair<mc::service_status_t, double>> services;  // status, wall time received
+        svc.subscribe<mc::controller_status_t>(
+            mc::channels::CONTROLLER_STATUS,
+            [&](const mc::controller_status_t& m, const mc::rt::Received&) { controller = m; });
+        svc.subscribe<mc::mission_status_t>(
+            mc::channels::MISSION_STATUS, [&](const mc::mission_status_t& m, const mc::rt::Received&) { mission = m; });
+        svc.subscribe<mc::service_status_t>(
+            mc::channels::MC_STATUS, [&](const mc::service_status_t& m, const mc::rt::Received& r) {
+              services[m.name] = {m, r.receive_utime * 1e-6};
+              if (services.size() > 64) {  // names are whatever arrives: keep the 64 heard from last
+                auto oldest = services.begin();
+                for (auto it = services.begin(); it != services.end(); ++it)
+                  if (it->second.second < oldest->second.second) oldest = it;
+                services.erase(oldest);
+              }
+            });
+
+        int64_t bytes_before = 0;
+        const double status_period = c.get<double>("status_period");
+        double since_report = 0;
+        svc.every(status_period, [&] {
+          const double now = wall_us() * 1e-6;
+          std::map<std::string, std::pair<mc::service_status_t, double>> aged;
+          for (const auto& [name, entry] : services) aged[name] = {entry.first, now - entry.second};
+          server.set_layer("status", mc::viewer::status_json(aged, controller ? &*controller : nullptr,
+                                                             mission ? &*mission : nullptr));
+          since_report += status_period;
+          if (since_report < 2.0) return;
+          const mc::viewer::WebServer::Stats st = server.stats();
+          char line[256];
+          std::snprintf(line, sizeof line, "serving %s: %d browsers, %.1f kB/s, %lld states sent, %lld skipped",
+                        url.c_str(), st.browsers, (st.bytes_sent - bytes_before) / since_report / 1e3,
+                        static_cast<long long>(st.states_sent), static_cast<long long>(st.states_skipped));
+          bytes_before = st.bytes_sent;
+          since_report = 0;
+          if (svc.state() == Service::State::kOk) svc.set_state(Service::State::kOk, line);
+        });
+        return svc.run();
+      });
+}

@@ -1,0 +1,66 @@
+// Opens the viewer's page in Debian's headless Chromium (puppeteer-core, WebGL by SwiftShader),
+// waits until `condition` (a JS expression of `i` = window.mcViewer.info()) holds, keeps the page
+// open `settle` seconds more, saves a screenshot and prints info() as one JSON line.
+//   NODE_PATH=services/viewer/web/node_modules node page_info.cjs URL CONDITION SCREENSHOT [TIMEOUT_S] [SETTLE_S]
+// MC_VIEWER_RECONNECT=1: then drops the page's connection and waits for every layer again.
+// Exit 0 with the JSON; 1 on a timeout (the last info() and the page's errors on stderr).
+const puppeteer = require('puppeteer-core');
+
+async function main() {
+  const [url, condition, screenshot, timeoutS = '60', settleS = '0'] = process.argv.slice(2);
+  const browser = await puppeteer.launch({
+    executablePath: process.env.MC_CHROMIUM || '/usr/bin/chromium',
+    headless: true,
+    args: ['--no-sandbox', '--use-angle=swiftshader', '--enable-unsafe-swiftshader', '--window-size=1280,800',
+      '--disable-dev-shm-usage'],
+    defaultViewport: { width: 1280, height: 800 },
+  });
+  const errors = [];
+  try {
+    const page = await browser.newPage();
+    page.on('pageerror', (e) => errors.push(String(e)));
+    page.on('console', (m) => { if (m.type() === 'error') errors.push(m.text()); });
+    await page.goto(url, { waitUntil: 'load', timeout: 30000 });
+    const deadline = Date.now() + Number(timeoutS) * 1000;
+    let info = null;
+    for (;;) {
+      info = await page.evaluate(() => (window.mcViewer ? window.mcViewer.info() : null));
+      // eslint-disable-next-line no-new-func
+      if (info && new Function('i', `return (${condition});`)(info)) break;
+      if (Date.now() > deadline) {
+        process.stderr.write(`timeout waiting for ${condition}\nlast info: ${JSON.stringify(info)}\n` +
+          `page errors: ${JSON.stringify(errors)}\n`);
+        process.exitCode = 1;
+        return;
+      }
+      await new Promise((r) => setTimeout(r, 200));
+    }
+    if (process.env.MC_VIEWER_RECONNECT === '1') {  // drop the connection: everything must come again
+      const before = info;
+      await page.evaluate(() => window.mcViewer.reconnect());
+      for (;;) {
+        info = await page.evaluate(() => window.mcViewer.info());
+        const again = ['model', 'scene', 'surfaces', 'footsteps', 'plan']
+          .every((t) => !before.received[t] || info.received[t] > before.received[t]);
+        if (info.connections >= 2 && info.connected && again && new Function('i', `return (${condition});`)(info)) break;
+        if (Date.now() > deadline) {
+          process.stderr.write(`timeout after reconnecting: ${JSON.stringify(info)}\n`);
+          process.exitCode = 1;
+          return;
+        }
+        await new Promise((r) => setTimeout(r, 200));
+      }
+      info.layerMessagesBeforeReconnect = before.layerMessages;
+    }
+    if (Number(settleS) > 0) {
+      await new Promise((r) => setTimeout(r, Number(settleS) * 1000));
+      info = await page.evaluate(() => window.mcViewer.info());
+    }
+    if (screenshot) await page.screenshot({ path: screenshot });
+    info.pageErrors = errors;
+    process.stdout.write(JSON.stringify(info) + '\n');
+  } finally {
+    await browser.close();
+  }
+}
+main().catch((e) => { process.stderr.write(String(e && e.stack || e) + '\n'); process.exitCode = 1; });
