@@ -33,6 +33,9 @@ mc::rt::ConfigSchema schema() {
   s.add("max_state_rate", 60.0, "[Hz] robot states sent to each browser at most (the newest; older are skipped)", 1.0,
         1000.0);
   s.add("status_period", 0.5, "[s] of wall time between status updates (heartbeats, controller, mission)", 0.05, 60.0);
+  s.add("depth_stride", int64_t{8}, "CAMERA_DEPTH shown as every n-th pixel's point (8: 80 x 60 of 640 x 480)", 1.0,
+        64.0);
+  s.add("depth_period", 0.2, "[s] of wall time between point clouds sent (the newest image)", 0.0, 60.0);
   s.add("plan_points", int64_t{600}, "CoM path points sent of a plan at most", 2.0, 100000.0);
   s.add("plan_stances", int64_t{40}, "stance ghosts sent of a plan at most", 0.0, 1000.0);
   return s;
@@ -97,6 +100,21 @@ int main(int argc, char** argv) {
               }
               server.set_state(mc::viewer::state_json(s, com, r.receive_utime));
             });
+        const int depth_stride = static_cast<int>(c.get<int64_t>("depth_stride"));
+        const auto depth_period_us = static_cast<int64_t>(c.get<double>("depth_period") * 1e6);
+        int64_t last_depth_us = 0;
+        svc.subscribe<mc::depth_image_t>(mc::channels::CAMERA_DEPTH,
+                                         [&](const mc::depth_image_t& m, const mc::rt::Received& r) {
+                                           if (r.receive_utime - last_depth_us < depth_period_us)
+                                             return;  // decoding every frame is wasted
+                                           last_depth_us = r.receive_utime;
+                                           std::string error;
+                                           std::string points = mc::viewer::depth_points_json(m, depth_stride, error);
+                                           if (!error.empty())
+                                             svc.report("CAMERA_DEPTH not shown: " + error);
+                                           else
+                                             server.set_layer("depth", std::move(points));
+                                         });
         svc.subscribe<mc::scene_t>(mc::channels::SCENE, [&](const mc::scene_t& m, const mc::rt::Received&) {
           server.set_layer("scene", mc::viewer::scene_json(m));
         });

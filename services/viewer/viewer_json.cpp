@@ -4,6 +4,7 @@
 #include <cstdio>
 #include <nlohmann/json.hpp>
 
+#include "mc/convert/perception.hpp"
 #include "mc/model/com_coordinates.hpp"
 
 namespace mc::viewer {
@@ -96,6 +97,31 @@ std::string footsteps_json(const footstep_plan_t& m) {
     steps.push_back(std::move(j));
   }
   return text(json{{"type", "footsteps"}, {"status", m.status}, {"message", m.message}, {"steps", std::move(steps)}});
+}
+
+std::string depth_points_json(const depth_image_t& m, int stride, std::string& error) {
+  PinholeCamera cam;
+  std::vector<uint16_t> depth;
+  error = convert::from_msg(m, cam, depth);
+  if (!error.empty()) return "";
+  const Eigen::Quaterniond q(m.camera_pose.orientation[0], m.camera_pose.orientation[1], m.camera_pose.orientation[2],
+                             m.camera_pose.orientation[3]);
+  const Mat3 R = q.normalized().toRotationMatrix();
+  const Vec3 t(m.camera_pose.position[0], m.camera_pose.position[1], m.camera_pose.position[2]);
+  std::string s = "{\"type\":\"depth\",\"utime\":" + std::to_string(m.utime) + ",\"points\":[";
+  char buf[64];
+  bool first = true;
+  for (int v = stride / 2; v < cam.height; v += stride)
+    for (int u = stride / 2; u < cam.width; u += stride) {
+      const uint16_t d = depth[static_cast<size_t>(v) * cam.width + u];
+      if (!d) continue;
+      const double z = d * m.depth_unit;
+      const Vec3 p = R * Vec3((u - cam.cx) * z / cam.fx, (v - cam.cy) * z / cam.fy, z) + t;
+      std::snprintf(buf, sizeof buf, "%s%.3f,%.3f,%.3f", first ? "" : ",", p.x(), p.y(), p.z());
+      s += buf;
+      first = false;
+    }
+  return s + "]}";
 }
 
 std::string plan_json(const whole_body_plan_t& m, const Model* model, int max_points, int max_stances) {

@@ -7,6 +7,7 @@
 #include <string>
 
 #include "mc/controller_status_t.hpp"
+#include "mc/depth_image_t.hpp"
 #include "mc/footstep_plan_t.hpp"
 #include "mc/mission_status_t.hpp"
 #include "mc/model/model.hpp"
@@ -26,6 +27,9 @@ std::string surfaces_json(const surface_map_t& m);
 // Occupied voxels as their centres (and the shapes the map lists).
 std::string obstacles_json(const obstacle_map_t& m);
 std::string footsteps_json(const footstep_plan_t& m);
+// Every `stride`-th pixel's point in the world frame (camera_pose), as a flat list, or "" with
+// the reason in `error` for an image that does not decode.
+std::string depth_points_json(const depth_image_t& m, int stride, std::string& error);
 // The CoM path in at most `max_points` points (time, CoM, contact set; decimated evenly), the
 // contact sets, and `max_stances` stances evenly spread for the ghosts: joint positions and the
 // base pose that puts the model's CoM where the plan has it (with `model`; none without).

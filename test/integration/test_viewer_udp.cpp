@@ -45,7 +45,7 @@ TEST(ViewerUdp, TwoBrowsersShowWhatWasPublishedAndAReconnectGetsItAllAgain) {
   cond << "i.links == " << mc::testing::urdf_links(kUrdf) << " && i.shapes == " << scene_msg.num_shapes
        << " && i.surfaces == " << surfaces.num_surfaces << " && i.footsteps == " << steps.num_steps
        << " && i.stances > 0 && i.planPoints > 0 && i.mode == 'balancing' && i.base && Math.abs(i.base[0] - 0.5) < 1e-4"
-       << " && i.services.includes('model_publisher') && i.statesApplied > 20";
+       << " && i.services.includes('model_publisher') && i.statesApplied > 20 && i.depthPoints == 4800";
   // Two browsers at once, the second dropping its connection and getting everything again.
   nlohmann::json a, b;
   int rc_b = -1;
@@ -70,6 +70,10 @@ TEST(ViewerUdp, TwoBrowsersShowWhatWasPublishedAndAReconnectGetsItAllAgain) {
     ASSERT_TRUE(i["com"].is_array());
     EXPECT_LT(std::hypot(i["com"][0].get<double>() - 0.5, i["com"][1].get<double>()), 0.3);
     EXPECT_LT(i["com"][2].get<double>(), 1.0);
+    // CAMERA_DEPTH as every 8th pixel's point in the world: the wall 2 m ahead of the camera.
+    EXPECT_NEAR(i["depthMean"][0].get<double>(), 2.0, 1e-3);
+    EXPECT_NEAR(i["depthMean"][1].get<double>(), 0.0, 5e-3);
+    EXPECT_NEAR(i["depthMean"][2].get<double>(), 1.5, 5e-3);
   }
   EXPECT_GE(b["connections"].get<int>(), 2);
   EXPECT_GE(b["received"]["model"].get<int>(), 2) << "the model again after the reconnect";

@@ -36,7 +36,8 @@ inline int page_info(int port, const std::string& condition, const std::string& 
   return WIFEXITED(rc) ? WEXITSTATUS(rc) : -1;
 }
 
-// Publishes the world until destroyed: the geometry every second (as services republish it),
+// Publishes the world until destroyed: the geometry every second (as services republish it), a
+// depth image at 5 Hz,
 // states at `state_hz` walking the base to x = 0.5 at 0.25 m/s then standing, the controller
 // balancing at 50 Hz.
 class WorldFeed {
@@ -56,6 +57,10 @@ class WorldFeed {
               out.publish(channels::SURFACE_MAP, &surfaces);
               out.publish(channels::FOOTSTEP_PLAN, &steps);
               out.publish(channels::WHOLE_BODY_PLAN, &plan);
+            }
+            if (k % std::max(1, every_second / 5) == 0) {  // the camera at 5 Hz
+              const depth_image_t d = depth_message(static_cast<int64_t>(t * 1e6));
+              out.publish(channels::CAMERA_DEPTH, &d);
             }
             const double x = std::min(0.5, 0.25 * t);
             const robot_state_t s = state_message(model, static_cast<int64_t>(t * 1e6), x, x < 0.5 ? t : 0);

@@ -8,6 +8,7 @@
 #include <vector>
 
 #include "mc/controller_status_t.hpp"
+#include "mc/depth_image_t.hpp"
 #include "mc/footstep_plan_t.hpp"
 #include "mc/model/model.hpp"
 #include "mc/robot_model_t.hpp"
@@ -144,6 +145,25 @@ inline robot_state_t state_message(const Model& model, int64_t utime, double x, 
   s.joint_effort.assign(s.joint_name.size(), 0.0);
   s.imu.orientation[0] = 1;
   return s;
+}
+
+// A 640 x 480 raw depth image of a wall 2 m ahead of a camera at (0, 0, 1.5) looking along +x.
+inline depth_image_t depth_message(int64_t utime) {
+  depth_image_t m{};
+  m.utime = utime;
+  m.camera_name = "head_camera_optical";
+  m.width = 640, m.height = 480;
+  m.fx = m.fy = 570.3, m.cx = 319.5, m.cy = 239.5;
+  m.depth_unit = 0.001;
+  m.encoding = depth_image_t::ENCODING_RAW_U16;
+  Mat3 R;
+  R.col(0) = Vec3(0, -1, 0), R.col(1) = Vec3(0, 0, -1), R.col(2) = Vec3(1, 0, 0);  // optical x right, y down, z ahead
+  m.camera_pose = to_pose(Vec3(0, 0, 1.5), Eigen::Quaterniond(R));
+  m.size = 640 * 480 * 2;
+  m.data.resize(static_cast<size_t>(m.size));
+  for (size_t i = 0; i < m.data.size(); i += 2)
+    m.data[i] = static_cast<uint8_t>(2000 & 0xff), m.data[i + 1] = 2000 >> 8;
+  return m;
 }
 
 inline controller_status_t controller_message(int64_t utime) {

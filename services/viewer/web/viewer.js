@@ -2,6 +2,7 @@
 // metres. window.mcViewer.info() gives what is shown as data (for the tests and the benchmark).
 import * as THREE from 'three';
 import { OrbitControls } from 'three/addons/controls/OrbitControls.js';
+import { mergeGeometries } from 'three/addons/utils/BufferGeometryUtils.js';
 import URDFLoader from 'urdf-loader';
 
 THREE.Object3D.DEFAULT_UP.set(0, 0, 1);
@@ -40,7 +41,7 @@ const layers = {};
 const layerPanel = document.getElementById('layers');
 for (const [name, label, on] of [['robot', 'robot', true], ['com', 'CoM and its ground projection', true],
   ['forces', 'contact forces', true], ['cones', 'friction cones', false], ['scene', 'scene', true],
-  ['surfaces', 'support surfaces', true], ['obstacles', 'obstacles', true], ['footsteps', 'footsteps', true],
+  ['depth', 'depth camera points', true], ['surfaces', 'support surfaces', true], ['obstacles', 'obstacles', true], ['footsteps', 'footsteps', true],
   ['plan', 'planned CoM path and contacts', true], ['ghost', 'stance ghost', true]]) {
   const group = new THREE.Group();
   group.name = name;
@@ -68,16 +69,50 @@ function place(object, p, q) {
   return object;
 }
 
+// Static geometry merged into one draw call per layer and kind (a software rasteriser pays per
+// draw): parts of {geometry, matrix, colour} to one geometry with vertex colours.
+function merged(parts) {
+  const list = parts.map(({ geometry, matrix, colour }) => {
+    let g = geometry.index ? geometry.toNonIndexed() : geometry.clone();
+    for (const name of Object.keys(g.attributes)) if (name !== 'position' && name !== 'normal') g.deleteAttribute(name);
+    if (!g.attributes.normal) g.computeVertexNormals();
+    g.applyMatrix4(matrix);
+    const c = new Float32Array(g.attributes.position.count * 3);
+    for (let i = 0; i < c.length; i += 3) { c[i] = colour.r; c[i + 1] = colour.g; c[i + 2] = colour.b; }
+    g.setAttribute('color', new THREE.BufferAttribute(c, 3));
+    return g;
+  });
+  return list.length ? mergeGeometries(list, false) : null;
+}
+// Line loops (arrays of points) to one set of segments with vertex colours.
+function mergedLoops(loops) {
+  const p = [], c = [];
+  for (const { points, colour } of loops) {
+    for (let k = 0; k < points.length; ++k) {
+      const a = points[k], b = points[(k + 1) % points.length];
+      p.push(a.x, a.y, a.z, b.x, b.y, b.z);
+      c.push(colour.r, colour.g, colour.b, colour.r, colour.g, colour.b);
+    }
+  }
+  const g = new THREE.BufferGeometry();
+  g.setAttribute('position', new THREE.Float32BufferAttribute(p, 3));
+  g.setAttribute('color', new THREE.Float32BufferAttribute(c, 3));
+  return g;
+}
+const matrixOf = (p, q) => new THREE.Matrix4().compose(v3(p), quat(q), new THREE.Vector3(1, 1, 1));
+
 // ---------------------------------------------------------------- state of the page
 const shown = {
   connected: false, robot: null, links: 0, joints: 0, jointNames: [], shapes: 0, surfaces: 0, surfaceIds: [],
-  voxels: 0, footsteps: 0, planPoints: 0, stances: 0, statesApplied: 0, lastUtime: 0, base: null, com: null,
+  voxels: 0, depthPoints: 0, footsteps: 0, planPoints: 0, stances: 0, statesApplied: 0, lastUtime: 0, base: null, com: null,
   contacts: 0, mode: '', services: [], latencies: [], frames: 0, fps: 0, stateBytes: 0, bytesSince: 0,
   stateBytesPerS: 0, layerMessages: 0, connections: 0, received: {},
 };
 let pendingState = null;
 let plan = null;
-let ghost = null;
+let ghost = null;  // the robot posed at a stance of the plan, never drawn itself
+let ghostMesh = null, ghostStance = null;
+const ghostColour = new THREE.Color(0x6fb6ff);
 
 // ---------------------------------------------------------------- messages
 const handlers = {
@@ -95,53 +130,70 @@ const handlers = {
     shown.links = Object.keys(robot.links).length;
     shown.joints = Object.values(robot.joints).filter((j) => j.jointType !== 'fixed').length;
     ghost = robot.clone();
-    ghost.traverse((o) => {
-      if (o.isMesh) o.material = new THREE.MeshLambertMaterial({ color: 0x6fb6ff, transparent: true, opacity: 0.35 });
-    });
-    ghost.visible = false;
-    layers.ghost.add(ghost);
+    ghostStance = null;
+    ghostMesh = null;
   },
   joint_names(m) { shown.jointNames = m.names; },
   state(m) { pendingState = m; },
   scene(m) {
     clear(layers.scene);
-    const material = new THREE.MeshLambertMaterial({ color: 0x8a8f98 });
+    const grey = new THREE.Color(0x8a8f98), dark = new THREE.Color(0x30343a);
+    const solids = [], edges = [];
     for (const s of m.shapes) {
       let g;
       if (s.type === 'box') g = new THREE.BoxGeometry(s.size[0], s.size[1], s.size[2]);
       else if (s.type === 'cylinder') g = new THREE.CylinderGeometry(s.size[0], s.size[0], s.size[2], 32).rotateX(Math.PI / 2);
       else g = new THREE.SphereGeometry(s.size[0], 24, 16);
-      const mesh = place(new THREE.Mesh(g, material), s.p, s.q);
-      mesh.name = s.name;
-      mesh.add(new THREE.LineSegments(new THREE.EdgesGeometry(g), new THREE.LineBasicMaterial({ color: 0x30343a })));
-      layers.scene.add(mesh);
+      const matrix = matrixOf(s.p, s.q);
+      solids.push({ geometry: g, matrix, colour: grey });
+      edges.push({ geometry: new THREE.EdgesGeometry(g), matrix });
+    }
+    const solid = merged(solids);
+    if (solid) layers.scene.add(new THREE.Mesh(solid, new THREE.MeshLambertMaterial({ vertexColors: true })));
+    const lines = [];
+    for (const { geometry, matrix } of edges) {
+      const pos = geometry.attributes.position;
+      for (let i = 0; i < pos.count; ++i) lines.push(new THREE.Vector3().fromBufferAttribute(pos, i).applyMatrix4(matrix));
+    }
+    if (lines.length) {
+      layers.scene.add(new THREE.LineSegments(new THREE.BufferGeometry().setFromPoints(lines),
+        new THREE.LineBasicMaterial({ color: dark })));
     }
     shown.shapes = m.shapes.length;
   },
   surfaces(m) {
     clear(layers.surfaces);
+    const fills = [], loops = [];
     for (const s of m.surfaces) {
       // In the surface's plane: e1, e2 from its normal, the boundary as a (possibly concave) shape.
       const n = v3(s.normal).normalize(), c = v3(s.centroid);
       const e1 = new THREE.Vector3().crossVectors(Math.abs(n.z) < 0.9 ? new THREE.Vector3(0, 0, 1) : new THREE.Vector3(1, 0, 0), n).normalize();
       const e2 = new THREE.Vector3().crossVectors(n, e1);
-      if (e1.clone().cross(e2).dot(n) < 0) e1.negate();
       const pts = s.boundary.map((b) => { const d = v3(b).sub(c); return new THREE.Vector2(d.dot(e1), d.dot(e2)); });
       if (pts.length < 3) continue;
       const colour = colourOf(s.id);
-      const fill = new THREE.Mesh(new THREE.ShapeGeometry(new THREE.Shape(pts)),
-        new THREE.MeshBasicMaterial({ color: colour, transparent: true, opacity: 0.45, side: THREE.DoubleSide, depthWrite: false }));
-      const basis = new THREE.Matrix4().makeBasis(e1, e2, n);
-      fill.quaternion.setFromRotationMatrix(basis);
-      fill.position.copy(c).addScaledVector(n, 0.004);  // above the scene's face
-      fill.name = `surface ${s.id}`;
-      layers.surfaces.add(fill);
-      const line = new THREE.LineLoop(new THREE.BufferGeometry().setFromPoints(s.boundary.map((b) => v3(b).addScaledVector(n, 0.005))),
-        new THREE.LineBasicMaterial({ color: colour }));
-      layers.surfaces.add(line);
+      const matrix = new THREE.Matrix4().makeBasis(e1, e2, n).setPosition(c.clone().addScaledVector(n, 0.004));  // above the scene's face
+      fills.push({ geometry: new THREE.ShapeGeometry(new THREE.Shape(pts)), matrix, colour });
+      loops.push({ points: s.boundary.map((b) => v3(b).addScaledVector(n, 0.005)), colour });
+    }
+    const fill = merged(fills);
+    if (fill) {
+      layers.surfaces.add(new THREE.Mesh(fill, new THREE.MeshBasicMaterial({ vertexColors: true, transparent: true,
+        opacity: 0.45, side: THREE.DoubleSide, depthWrite: false })));
+      layers.surfaces.add(new THREE.LineSegments(mergedLoops(loops), new THREE.LineBasicMaterial({ vertexColors: true })));
     }
     shown.surfaces = m.surfaces.length;
     shown.surfaceIds = m.surfaces.map((s) => s.id);
+  },
+  depth(m) {
+    clear(layers.depth);
+    const g = new THREE.BufferGeometry();
+    g.setAttribute('position', new THREE.Float32BufferAttribute(m.points, 3));
+    layers.depth.add(new THREE.Points(g, new THREE.PointsMaterial({ color: 0x9fe0ff, size: 3, sizeAttenuation: false })));
+    shown.depthPoints = m.points.length / 3;
+    const mean = [0, 0, 0];
+    for (let i = 0; i < m.points.length; ++i) mean[i % 3] += m.points[i] / shown.depthPoints;
+    shown.depthMean = mean;
   },
   obstacles(m) {
     clear(layers.obstacles);
@@ -157,17 +209,16 @@ const handlers = {
   },
   footsteps(m) {
     clear(layers.footsteps);
-    m.steps.forEach((s, i) => {
-      const sole = place(new THREE.Mesh(new THREE.BoxGeometry(0.22, 0.11, 0.006),
-        new THREE.MeshLambertMaterial({ color: s.foot === 'left' ? 0x4f8fff : 0xff5a5a, transparent: true, opacity: 0.8 })), s.p, s.q);
-      sole.name = `${s.foot} step ${i}`;
-      layers.footsteps.add(sole);
-    });
+    const sole = new THREE.BoxGeometry(0.22, 0.11, 0.006);
+    const left = new THREE.Color(0x4f8fff), right = new THREE.Color(0xff5a5a);
+    const g = merged(m.steps.map((s) => ({ geometry: sole, matrix: matrixOf(s.p, s.q), colour: s.foot === 'left' ? left : right })));
+    if (g) layers.footsteps.add(new THREE.Mesh(g, new THREE.MeshLambertMaterial({ vertexColors: true })));
     shown.footsteps = m.steps.length;
   },
   plan(m) {
     clear(layers.plan);
     plan = m;
+    ghostStance = null;
     if (m.path.length > 1) {
       const path = new THREE.Line(new THREE.BufferGeometry().setFromPoints(m.path.map((w) => new THREE.Vector3(w[1], w[2], w[3]))),
         new THREE.LineBasicMaterial({ color: 0xffd24a }));
@@ -235,9 +286,18 @@ function scrubTo(fraction) {
   if (ghost && plan.stances.length) {
     let best = plan.stances[0];
     for (const s of plan.stances) if (Math.abs(s.time - t) < Math.abs(best.time - t)) best = s;
-    place(ghost, best.p, best.q);
-    plan.joint_names.forEach((name, k) => { if (ghost.joints[name]) ghost.setJointValue(name, best.joints[k]); });
-    ghost.visible = true;
+    if (best !== ghostStance) {  // the posed ghost baked into one mesh: one draw call
+      ghostStance = best;
+      place(ghost, best.p, best.q);
+      plan.joint_names.forEach((name, k) => { if (ghost.joints[name]) ghost.setJointValue(name, best.joints[k]); });
+      ghost.updateMatrixWorld(true);
+      const parts = [];
+      ghost.traverse((o) => { if (o.isMesh && !o.isURDFCollider) parts.push({ geometry: o.geometry, matrix: o.matrixWorld, colour: ghostColour }); });
+      if (ghostMesh) { layers.ghost.remove(ghostMesh); ghostMesh.geometry.dispose(); }
+      const g = merged(parts);
+      ghostMesh = g ? new THREE.Mesh(g, new THREE.MeshLambertMaterial({ vertexColors: true, transparent: true, opacity: 0.35 })) : null;
+      if (ghostMesh) layers.ghost.add(ghostMesh);
+    }
   }
 }
 
@@ -304,8 +364,10 @@ function frame() {
   requestAnimationFrame(frame);
   const state = pendingState;
   pendingState = null;
+  const t0 = performance.now();
   if (state) applyState(state);
   renderer.render(world, camera);
+  shown.frameMs = 0.95 * (shown.frameMs || 0) + 0.05 * (performance.now() - t0);  // the page's own work per frame
   if (state) {  // from the viewer's reception of the state to this frame drawn (same clock)
     shown.latencies.push((Date.now() * 1000 - state.received_us) / 1000);
     if (shown.latencies.length > 600) shown.latencies.shift();
@@ -355,7 +417,7 @@ function median(a) {
 window.mcViewer = {
   info: () => ({
     connected: shown.connected, links: shown.links, joints: shown.joints, shapes: shown.shapes,
-    surfaces: shown.surfaces, surfaceIds: shown.surfaceIds, voxels: shown.voxels, footsteps: shown.footsteps,
+    surfaces: shown.surfaces, surfaceIds: shown.surfaceIds, voxels: shown.voxels, depthPoints: shown.depthPoints, depthMean: shown.depthMean, frameMs: shown.frameMs, footsteps: shown.footsteps,
     planPoints: shown.planPoints, stances: shown.stances, statesApplied: shown.statesApplied, lastUtime: shown.lastUtime,
     base: shown.base, com: shown.com, contacts: shown.contacts, mode: shown.mode,
     services: shown.services.map((s) => s.name), frames: shown.frames, fps: shown.fps,
