@@ -20,10 +20,15 @@ namespace mc::testing {
 
 // Runs page_info.cjs against the viewer on `port`; its JSON line into `out`; its exit code.
 // `output` names the screenshot and JSON written to the build tree's test/ directory.
+// `steps`: MC_VIEWER_STEPS of page_info.cjs (a JSON array of {do, until}).
 inline int page_info(int port, const std::string& condition, const std::string& output, nlohmann::json& out,
-                     bool reconnect = false, double timeout = 90, double settle = 0) {
+                     bool reconnect = false, double timeout = 90, double settle = 0, const std::string& steps = "") {
   const std::string base = std::string(MC_BUILD_DIR) + "/test/" + output;
   std::string cmd = "NODE_PATH=" MC_SOURCE_DIR "/services/viewer/web/node_modules ";
+  if (!steps.empty()) {
+    std::ofstream(base + ".steps") << steps;
+    cmd += "MC_VIEWER_STEPS=\"$(cat " + base + ".steps)\" ";
+  }
   if (reconnect) cmd += "MC_VIEWER_RECONNECT=1 ";
   cmd += "node " MC_SOURCE_DIR "/test/viewer/page_info.cjs http://127.0.0.1:" + std::to_string(port) + "/ \"" +
          condition + "\" " + base + ".png " + std::to_string(timeout) + " " + std::to_string(settle) + " > " + base +

@@ -2,6 +2,7 @@
 // waits until `condition` (a JS expression of `i` = window.mcViewer.info()) holds, keeps the page
 // open `settle` seconds more, saves a screenshot and prints info() as one JSON line.
 //   NODE_PATH=services/viewer/web/node_modules node page_info.cjs URL CONDITION SCREENSHOT [TIMEOUT_S] [SETTLE_S]
+// MC_VIEWER_STEPS (JSON): page actions, each waited for (see below).
 // MC_VIEWER_RECONNECT=1: then drops the page's connection and waits for every layer again.
 // Exit 0 with the JSON; 1 on a timeout (the last info() and the page's errors on stderr).
 const puppeteer = require('puppeteer-core');
@@ -37,6 +38,24 @@ async function main() {
       }
       await new Promise((r) => setTimeout(r, 200));
     }
+    // MC_VIEWER_STEPS: [{do: JS run in the page, until: condition of i}, ...] after the first
+    // condition, in order; info() after each step into `steps` of the output.
+    const steps = JSON.parse(process.env.MC_VIEWER_STEPS || '[]');
+    const stepInfo = [];
+    for (const step of steps) {
+      await page.evaluate(step.do);
+      for (;;) {
+        info = await page.evaluate(() => window.mcViewer.info());
+        if (new Function('i', `return (${step.until});`)(info)) break;
+        if (Date.now() > deadline) {
+          process.stderr.write(`timeout in step ${JSON.stringify(step)}: ${JSON.stringify(info)}\n`);
+          process.exitCode = 1;
+          return;
+        }
+        await new Promise((r) => setTimeout(r, 100));
+      }
+      stepInfo.push(info);
+    }
     if (process.env.MC_VIEWER_RECONNECT === '1') {  // drop the connection: everything must come again
       const before = info;
       await page.evaluate(() => window.mcViewer.reconnect());
@@ -59,8 +78,7 @@ async function main() {
       info = await page.evaluate(() => window.mcViewer.info());
     }
     if (screenshot) await page.screenshot({ path: screenshot });
-    info.pageErrors = errors;
-    process.stdout.write(JSON.stringify(info) + '\n');
+    process.stdout.write(JSON.stringify({ ...info, pageErrors: errors, steps: stepInfo }) + '\n');
   } finally {
     await browser.close();
   }

@@ -135,6 +135,12 @@ void Service::add_subscription(const std::string& channel, std::unique_ptr<Subsc
   if (lcm_sub) lcm_sub->setQueueCapacity(kSubscriptionQueue);
 }
 
+void Service::deliver(const std::string& channel, const void* data, size_t size, int64_t receive_utime) {
+  auto it = local_.find(channel);
+  if (it == local_.end()) return;
+  for (auto& sub : it->second) sub->on_raw(data, size, Received{channel, receive_utime, size});
+}
+
 void Service::reject(const std::string& channel, const std::string& reason) {
   ++counters_.rejected;
   const std::string text = "rejected a message on " + channel + ": " + reason;

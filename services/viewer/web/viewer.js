@@ -106,7 +106,7 @@ const shown = {
   connected: false, robot: null, links: 0, joints: 0, jointNames: [], shapes: 0, surfaces: 0, surfaceIds: [],
   voxels: 0, depthPoints: 0, footsteps: 0, planPoints: 0, stances: 0, statesApplied: 0, lastUtime: 0, base: null, com: null,
   contacts: 0, mode: '', services: [], latencies: [], frames: 0, fps: 0, stateBytes: 0, bytesSince: 0,
-  stateBytesPerS: 0, layerMessages: 0, connections: 0, received: {},
+  stateBytesPerS: 0, layerMessages: 0, connections: 0, received: {}, playback: null,
 };
 let pendingState = null;
 let plan = null;
@@ -248,6 +248,13 @@ const handlers = {
     shown.stances = m.stances.length;
     scrubTo(Number(scrub.value) / 1000);
   },
+  playback(m) {  // a log the viewer plays (scripts/mc view LOG)
+    shown.playback = m;
+    document.getElementById('playback').hidden = false;
+    document.getElementById('play').textContent = m.playing ? 'pause' : 'play';
+    if (!seekDragging) document.getElementById('seek').value = m.duration > 0 ? Math.round(1000 * m.time / m.duration) : 0;
+    document.getElementById('log_time').textContent = `${m.time.toFixed(1)} / ${m.duration.toFixed(1)} s`;
+  },
   status(m) {
     shown.services = m.services;
     const table = document.getElementById('services');
@@ -269,6 +276,18 @@ const handlers = {
   },
 };
 function escapeHtml(s) { return s.replace(/[&<>"]/g, (ch) => ({ '&': '&amp;', '<': '&lt;', '>': '&gt;', '"': '&quot;' })[ch]); }
+
+// ---------------------------------------------------------------- playing a log
+let seekDragging = false;
+function command(c) { if (socket && socket.readyState === WebSocket.OPEN) socket.send(JSON.stringify(c)); }
+document.getElementById('play').addEventListener('click', () => command({ cmd: shown.playback && shown.playback.playing ? 'pause' : 'play' }));
+document.getElementById('speed').addEventListener('change', (e) => command({ cmd: 'speed', value: Number(e.target.value) }));
+const seek = document.getElementById('seek');
+seek.addEventListener('input', () => { seekDragging = true; });
+seek.addEventListener('change', () => {
+  seekDragging = false;
+  if (shown.playback) command({ cmd: 'seek', time: Number(seek.value) / 1000 * shown.playback.duration });
+});
 
 // ---------------------------------------------------------------- the plan's timeline
 const scrub = document.getElementById('scrub');
@@ -423,9 +442,10 @@ window.mcViewer = {
     services: shown.services.map((s) => s.name), frames: shown.frames, fps: shown.fps,
     latencyP50Ms: median(shown.latencies), stateBytesPerS: shown.stateBytesPerS, layerMessages: shown.layerMessages,
     robotWorldPosition: shown.robot ? (shown.robot.updateMatrixWorld(true), shown.robot.getWorldPosition(new THREE.Vector3()).toArray()) : null,
-    connections: shown.connections, received: { ...shown.received }, glRenderer, pixelRatio: renderer.getPixelRatio(),
+    connections: shown.connections, received: { ...shown.received }, playback: shown.playback, glRenderer, pixelRatio: renderer.getPixelRatio(),
   }),
-  reconnect: () => { if (socket) socket.close(); },  // the page connects again a second later
+  reconnect: () => { if (socket) socket.close(); },
+  command,  // {cmd: 'play' | 'pause'}, {cmd: 'speed', value}, {cmd: 'seek', time} while a log plays  // the page connects again a second later
   scrubTo,
   layer: (name, on) => { layers[name].visible = on; },
 };

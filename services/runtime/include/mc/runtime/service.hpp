@@ -23,6 +23,7 @@
 #include <cstdint>
 #include <functional>
 #include <limits>
+#include <map>
 #include <memory>
 #include <optional>
 #include <string>
@@ -105,6 +106,14 @@ class Service {
   template <class T>
   void subscribe(const std::string& channel, Handler<T> handler, Check<T> check = nullptr);
 
+  // Like subscribe(), for messages given to deliver() only: nothing on `channel` is heard from
+  // the bus (a log player inside the process feeds them).
+  template <class T>
+  void handle(const std::string& channel, Handler<T> handler, Check<T> check = nullptr);
+  // Hands an encoded message to the handle() handlers of `channel`, through the same checks as
+  // a message from the bus (a malformed one is rejected and reported).
+  void deliver(const std::string& channel, const void* data, size_t size, int64_t receive_utime);
+
   // Keeps only the latest valid message of `channel`; the reference lives as long as the service.
   template <class T>
   const Latest<T>& keep_latest(const std::string& channel, Check<T> check = nullptr);
@@ -162,6 +171,7 @@ class Service {
   Logger log_;
   std::unique_ptr<lcm::LCM> lcm_;
   std::vector<std::unique_ptr<Subscription>> subscriptions_;
+  std::map<std::string, std::vector<std::unique_ptr<Subscription>>> local_;  // handle()
   std::vector<std::shared_ptr<void>> latest_holders_;
   std::vector<Timer> timers_;
   Counters counters_;
@@ -224,6 +234,11 @@ struct Service::TypedSubscription : Service::Subscription {
 template <class T>
 void Service::subscribe(const std::string& channel, Handler<T> handler, Check<T> check) {
   add_subscription(channel, std::make_unique<TypedSubscription<T>>(this, std::move(handler), std::move(check)));
+}
+
+template <class T>
+void Service::handle(const std::string& channel, Handler<T> handler, Check<T> check) {
+  local_[channel].push_back(std::make_unique<TypedSubscription<T>>(this, std::move(handler), std::move(check)));
 }
 
 template <class T>
