@@ -67,6 +67,33 @@ TEST(Service, DeliversValidMessages) {
   EXPECT_EQ(h.svc.state(), Service::State::kOk);
 }
 
+TEST(Service, DeliverFeedsOnlyTheHandleHandlersThroughTheSameChecks) {
+  Harness h;  // its EST_ROBOT_STATE handler is a bus subscription
+  std::vector<mc::robot_state_t> local;
+  std::vector<int64_t> times;
+  h.svc.handle<mc::robot_state_t>(mc::channels::EST_ROBOT_STATE,
+                                  [&](const mc::robot_state_t& s, const mc::rt::Received& r) {
+                                    local.push_back(s);
+                                    times.push_back(r.receive_utime);
+                                  });
+  const auto bytes = encode(valid_state());
+  h.svc.deliver(mc::channels::EST_ROBOT_STATE, bytes.data(), bytes.size(), 42);
+  ASSERT_EQ(local.size(), 1u);
+  EXPECT_EQ(times[0], 42);
+  EXPECT_EQ(local[0].joint_name, valid_state().joint_name);
+  EXPECT_TRUE(h.states.empty()) << "deliver() reached a bus subscription";
+  auto truncated = bytes;
+  truncated.resize(bytes.size() - 5);
+  h.svc.deliver(mc::channels::EST_ROBOT_STATE, truncated.data(), truncated.size(), 43);
+  EXPECT_EQ(local.size(), 1u);
+  EXPECT_EQ(h.svc.counters().rejected, 1);
+  h.svc.deliver("NOBODY_LISTENS", bytes.data(), bytes.size(), 44);  // nothing to call: nothing happens
+  // From the bus: the subscription, not the handle() handler.
+  h.svc.publish(mc::channels::EST_ROBOT_STATE, valid_state());
+  ASSERT_TRUE(h.svc.spin_until([&] { return !h.states.empty(); }, 1.0));
+  EXPECT_EQ(local.size(), 1u);
+}
+
 TEST(Service, RejectsTruncatedNanOversizedAndUnknownNamesAndKeepsServing) {
   Harness h;
   auto bytes = encode(valid_state());
