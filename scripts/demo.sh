@@ -40,6 +40,7 @@ fi
 before=$(ls "$LOGS"/*.lcmlog 2>/dev/null || true)
 "$MC" up "$profile" --record
 trap '"$MC" down >/dev/null 2>&1 || true' EXIT
+echo "mc: watch it in a browser: http://127.0.0.1:8765/ (the viewer; scripts/mc view LOG plays the recording afterwards)"
 sleep 2
 # the simulation ran before the controller was up: start the robot again from the scene, balanced
 "$BUILD/services/tools/mc_tool" reset
@@ -76,6 +77,13 @@ while :; do
 done
 fi
 sleep "${MC_DEMO_SECONDS:-2}"
+# the viewer's picture of the end of the run, for the report (headless Chromium, as in its tests)
+rm -f "$OUT/viewer.png"
+if command -v node >/dev/null && [ -x /usr/bin/chromium ]; then
+  NODE_PATH="$ROOT/services/viewer/web/node_modules" node "$ROOT/test/viewer/page_info.cjs" http://127.0.0.1:8765/ \
+    "i.links > 0 && i.shapes > 0 && i.statesApplied > 5" "$OUT/viewer.png" 60 1 >/dev/null 2>"$OUT/viewer.log" ||
+    echo "mc: no viewer screenshot ($OUT/viewer.log)" >&2
+fi
 MC_STATUS_WAIT=2 "$MC" status | tee "$OUT/status.txt"
 "$MC" down
 trap - EXIT

@@ -20,3 +20,5 @@ services:
     args: [--config, config/services/mission.yaml]
   - name: channel_monitor
     args: [--config, config/services/channel_monitor.yaml]
+  - name: viewer
+    args: [--config, config/services/viewer.yaml]

@@ -9,6 +9,7 @@
 #include <fstream>
 #include <memory>
 #include <string>
+#include <vector>
 
 #include "mc/channels.hpp"
 #include "mc/controller_status_t.hpp"
@@ -26,7 +27,7 @@ bool decode(const lcm::LogEvent* e, T& msg) {
   return msg.decode(e->data, 0, e->datalen) == e->datalen;
 }
 
-const char* kPlot = R"GP(set terminal pngcairo size 1000,600
+const char* kPlot = R"GP(set terminal pngcairo size 1000,600 noenhanced
 set datafile separator ","
 set key outside right
 set grid
@@ -50,6 +51,20 @@ set title "Joint torques against their limits"
 set ylabel "|tau| / limit"
 set yrange [0:1.05]
 plot "torques.csv" using 1:2 with lines lw 2 title "largest", for [i=3:8] "torques.csv" using 1:i with lines title columnheader(i)
+set output "torque_peaks.png"
+set title "Peak joint torque against its limit, every joint"
+set style fill solid 0.6
+set boxwidth 0.7
+set xtics rotate by -60 font ",8"
+set ylabel "max |tau| / limit"
+set xlabel ""
+plot "torque_peaks.csv" using 0:2:xtic(1) with boxes notitle
+set output "com_error.png"
+set title "CoM error |x_c desired - actual| (the controller's)"
+set xtics norotate font ",10"
+set autoscale y
+set xlabel "t [s]"; set ylabel "[mm]"
+plot "com.csv" using 1:(1000*sqrt(($5-$2)**2 + ($6-$3)**2 + ($7-$4)**2)) with lines notitle
 )GP";
 
 }  // namespace
@@ -88,6 +103,7 @@ int main(int argc, char** argv) {
   std::string final_mode, final_message;
   mc::Vec3 final_left = mc::Vec3::Zero(), final_right = mc::Vec3::Zero();
   int plans = 0;
+  std::vector<double> peaks;  // per joint: the largest |tau| / limit of the run
   for (const lcm::LogEvent* e = log.readNextEvent(); e; e = log.readNextEvent()) {
     if (e->channel == mc::channels::ROBOT_MODEL && !model) {
       mc::robot_model_t m;
@@ -120,9 +136,13 @@ int main(int argc, char** argv) {
         forces << "," << std::hypot(m.ft_wrench[i].force[0], m.ft_wrench[i].force[1], m.ft_wrench[i].force[2]);
       forces << "\n";
       double largest = 0;
+      peaks.resize(static_cast<size_t>(model->nq()), 0.0);
       for (int j = 0; j < model->nq(); ++j)
-        if (model->joints[j].effort_limit > 0)
-          largest = std::max(largest, std::fabs(s.tau[j]) / model->joints[j].effort_limit);
+        if (model->joints[j].effort_limit > 0) {
+          const double r = std::fabs(s.tau[j]) / model->joints[j].effort_limit;
+          largest = std::max(largest, r);
+          peaks[j] = std::max(peaks[j], r);
+        }
       torques << t << "," << largest;
       for (int j = 0; j < 6 && j < model->nq(); ++j)
         torques << "," << std::fabs(s.tau[j]) / std::max(1e-9, model->joints[j].effort_limit);
@@ -153,21 +173,34 @@ int main(int argc, char** argv) {
     std::fprintf(stderr, "mc_report: the log holds no ROBOT_MODEL\n");
     return 1;
   }
+  {
+    std::ofstream p(out + "/torque_peaks.csv");
+    p << "joint,peak\n";
+    for (size_t j = 0; j < peaks.size(); ++j) p << model->joints[j].name << "," << peaks[j] << "\n";
+  }
+  size_t worst = 0;
+  for (size_t j = 0; j < peaks.size(); ++j)
+    if (peaks[j] > peaks[worst]) worst = j;
   std::ofstream(out + "/report.gp") << kPlot;
   const std::string cmd = "cd '" + out + "' && gnuplot report.gp 2> gnuplot.log";
   const bool plotted = std::system(cmd.c_str()) == 0;
   std::ofstream html(out + "/index.html");
-  char summary[512];
+  char summary[768];
   std::snprintf(summary, sizeof(summary),
-                "%.1f s recorded, %d plan(s); largest CoM error %.1f mm; final soles: left (%.3f, %.3f, %.3f), "
-                "right (%.3f, %.3f, %.3f) m; controller: %s",
-                final_t, plans, 1e3 * max_error, final_left.x(), final_left.y(), final_left.z(), final_right.x(),
-                final_right.y(), final_right.z(), final_message.c_str());
+                "%.1f s recorded, %d plan(s); largest CoM error %.1f mm; largest torque %.0f %% of its limit (%s); "
+                "final soles: left (%.3f, %.3f, %.3f), right (%.3f, %.3f, %.3f) m; controller: %s",
+                final_t, plans, 1e3 * max_error, peaks.empty() ? 0.0 : 100 * peaks[worst],
+                peaks.empty() ? "-" : model->joints[worst].name.c_str(), final_left.x(), final_left.y(), final_left.z(),
+                final_right.x(), final_right.y(), final_right.z(), final_message.c_str());
   html << "<!doctype html><html><head><meta charset=\"utf-8\"><title>mc demo report</title></head><body>\n"
        << "<h1>Stairs climb with the handrail</h1>\n<p>" << summary << "</p>\n";
-  for (const char* png : {"com_xz.png", "com_t.png", "forces.png", "torques.png"})
+  if (std::ifstream(out + "/viewer.png").good())  // the demo's screenshot of the viewer at the end
+    html << "<p><img src=\"viewer.png\" width=\"1000\"><br>The end of the run in the viewer "
+            "(<code>scripts/mc view LOG</code> plays the recording).</p>\n";
+  for (const char* png : {"com_xz.png", "com_t.png", "com_error.png", "forces.png", "torques.png", "torque_peaks.png"})
     html << "<p><img src=\"" << png << "\" width=\"1000\"></p>\n";
-  html << "<p>Data: com.csv, plan.csv, forces.csv, torques.csv; plots: report.gp.</p></body></html>\n";
+  html
+      << "<p>Data: com.csv, plan.csv, forces.csv, torques.csv, torque_peaks.csv; plots: report.gp.</p></body></html>\n";
   std::printf("%s\n", summary);
   if (!plotted) std::fprintf(stderr, "mc_report: gnuplot failed (see %s/gnuplot.log)\n", out.c_str());
   return plotted ? 0 : 1;
