@@ -1,12 +1,12 @@
 // Sec. II-A, step 3: normals as in Holz et al. [18]: depth averaged over a box (box sums, the
-// integral-image idea, by OpenCV's running-sum box filter), the averaged points P = ray * z_box,
+// integral-image idea, as separable sums), the averaged points P = ray * z_box,
 // and the normal as the cross product of the vectors between the averaged points left/right and
 // above/below. The box averages inverse depth: on a plane 1/z is linear in (u, v), so its box
 // mean is exactly 1/z at the box centre, at any tilt; two box sums instead of four for x, y, z.
 #include <algorithm>
 #include <cmath>
 
-#include <opencv2/imgproc.hpp>
+#include <vector>
 
 #include "mc/perception/segmentation.hpp"
 
@@ -47,28 +47,49 @@ void estimate_normals(const PinholeCamera& cam, const Image<float>& depth, const
   const int w = depth.width, h = depth.height;
   normals.resize(w, h);
   normals.shift = 0;  // of this image
-  const cv::Mat z(h, w, CV_32F, const_cast<float*>(depth.data.data()));
-  thread_local cv::Mat valid, inv_z, sum_z, count;  // kept between frames: no allocation, no page faults
-  cv::threshold(z, valid, 0.0, 1.0, cv::THRESH_BINARY);
-  inv_z.create(h, w, CV_32F);
+  // Box sums of 1/z and of the return mask over normal_window^2 pixels (zeros beyond the image),
+  // both in one pass: per row the column sums of the window's rows, then their sums along the row.
+  // Summed directly, not as running sums, so no rounding accumulates across the image.
+  thread_local std::vector<float> inv_z, valid, sum_z, count, col_z, col_n;
+  const size_t n = static_cast<size_t>(w) * h;
+  inv_z.resize(n), valid.resize(n), sum_z.resize(n), count.resize(n);
   {
     const float* zi = depth.data.data();
-    float* iz = inv_z.ptr<float>();
-    for (size_t i = 0; i < depth.size(); ++i) iz[i] = zi[i] > 0 ? 1.0f / zi[i] : 0.0f;
+    for (size_t i = 0; i < n; ++i) {
+      inv_z[i] = zi[i] > 0 ? 1.0f / zi[i] : 0.0f;
+      valid[i] = zi[i] > 0 ? 1.0f : 0.0f;
+    }
   }
-  const cv::Size box(p.normal_window, p.normal_window);
-  cv::boxFilter(inv_z, sum_z, CV_32F, box, cv::Point(-1, -1), false, cv::BORDER_CONSTANT);
-  cv::boxFilter(valid, count, CV_32F, box, cv::Point(-1, -1), false, cv::BORDER_CONSTANT);
+  const int half = p.normal_window / 2;
+  col_z.assign(static_cast<size_t>(w) + 2 * half, 0.0f);  // padded by `half` zeros each side
+  col_n.assign(static_cast<size_t>(w) + 2 * half, 0.0f);
+  for (int v = 0; v < h; ++v) {
+    float* __restrict cz = col_z.data() + half;
+    float* __restrict cn = col_n.data() + half;
+    std::fill_n(cz, w, 0.0f);
+    std::fill_n(cn, w, 0.0f);
+    for (int y = std::max(0, v - half); y <= std::min(h - 1, v + half); ++y) {
+      const float* __restrict iz = inv_z.data() + static_cast<size_t>(y) * w;
+      const float* __restrict va = valid.data() + static_cast<size_t>(y) * w;
+      for (int u = 0; u < w; ++u) cz[u] += iz[u], cn[u] += va[u];
+    }
+    float* __restrict oz = sum_z.data() + static_cast<size_t>(v) * w;
+    float* __restrict on = count.data() + static_cast<size_t>(v) * w;
+    for (int u = 0; u < w; ++u) {
+      float a = 0, b = 0;
+      for (int d = -half; d <= half; ++d) a += cz[u + d], b += cn[u + d];
+      oz[u] = a, on[u] = b;
+    }
+  }
 
   // Box-mean depth where the whole box has returns (a partial box's mean belongs to another
   // pixel) and the mean is not across a depth edge (it differs from the pixel's own depth by more
   // than normal_max_depth_change * z); else 0.
   const float min_count = static_cast<float>(p.normal_window * p.normal_window) - 0.5f;
   const float change = static_cast<float>(p.normal_max_depth_change);
-  float* zb = sum_z.ptr<float>();
-  const float* cnt = count.ptr<float>();
+  float* zb = sum_z.data();
+  const float* cnt = count.data();
   const float* zi = depth.data.data();
-  const size_t n = static_cast<size_t>(w) * h;
   for (size_t i = 0; i < n; ++i) {
     const float m = std::max(cnt[i], 1.0f) / std::max(zb[i], 1e-12f);  // 1 / mean(1/z)
     const bool ok = (zi[i] > 0) & (cnt[i] >= min_count) & (std::fabs(m - zi[i]) <= change * zi[i]);
