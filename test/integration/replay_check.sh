@@ -11,6 +11,11 @@ down() { "$MC" down >/dev/null 2>&1 || true; }
 trap 'down; cleanup' EXIT
 
 sed "s|^mode: .*|mode: lockstep|; s|\.\./|$MC_ROOT/config/|g" "$MC_ROOT/config/services/bullet_sim.yaml" >"$TMP/sim.yaml"
+# The plan starts 1 s of state time after the planner's latest state: in lockstep the simulation
+# runs on while the plan travels, and a plan that arrives after its start time starts on arrival,
+# a tick a replay cannot reproduce (whole_body_ctrl says so in its log); with a second's lead it
+# waits for its start time, the same tick live and replayed.
+{ sed "s|\.\./|$MC_ROOT/config/|g" "$MC_ROOT/config/services/contact_planner.yaml"; echo "start_lead: 1.0"; } >"$TMP/planner.yaml"
 cat >"$TMP/climb.yaml" <<EOF
 description: the paper's stairs in lockstep, for the replay check
 services:
@@ -19,7 +24,7 @@ services:
   - name: whole_body_ctrl
     args: [--config, config/services/whole_body_ctrl.yaml]
   - name: contact_planner
-    args: [--config, config/services/contact_planner.yaml]
+    args: [--config, $TMP/planner.yaml]
   - name: bullet_sim
     args: [--config, $TMP/sim.yaml]
 EOF
