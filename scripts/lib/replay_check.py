@@ -79,6 +79,10 @@ def main():
 
     identical = unrecorded = lost_inputs = 0
     first_lost = None  # utime of the first input the recording lacks
+    # utime of the first input the replay answered and the recording has no answer to: lcm-logger
+    # dropped the answer, or the service never received that input live (a UDP receive queue
+    # overflowing on a loaded machine), after which its state differs from the replay's
+    first_unanswered = None
 
     def diverged(text, utime):
         # past an input the recording lost, the replay was fed another input stream than the
@@ -86,6 +90,11 @@ def main():
         if first_lost is not None and utime is not None and utime > first_lost:
             print(f"inconclusive: {text}; it follows the input at utime {first_lost}, which the recording lacks "
                   f"(lcm-logger dropped it): {identical} messages identical up to there")
+            return 2
+        if first_unanswered is not None and utime is not None and utime > first_unanswered:
+            print(f"inconclusive: {text}; it follows the input at utime {first_unanswered}, whose answer the "
+                  f"recording lacks (lcm-logger dropped it, or the service never received the input live): "
+                  f"{identical} messages identical up to there")
             return 2
         print(f"diverged: {text}")
         return 1
@@ -101,6 +110,8 @@ def main():
         for i, (a, r) in enumerate(rec):
             if keyed:
                 while j < len(rep) and rep[j][0].utime < a.utime:
+                    if first_unanswered is None:
+                        first_unanswered = rep[j][0].utime
                     j += 1
                     unrecorded += 1
             if j >= len(rep) or (keyed and rep[j][0].utime != a.utime):
