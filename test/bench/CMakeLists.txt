@@ -82,9 +82,6 @@ mc_benchmark(lines env MC_ROOT=${PROJECT_SOURCE_DIR} MC_BUILD_DIR=${PROJECT_BINA
 # the fuzz campaign at bench scale: 3600 messages on each of the 14 channels (50 400 and fragments)
 mc_benchmark(lines bash ${PROJECT_SOURCE_DIR}/scripts/fuzz.sh ${PROJECT_BINARY_DIR} --messages 3600 --port 7798)
 
-get_property(manifest GLOBAL PROPERTY MC_BENCH_MANIFEST)
-list(JOIN manifest "\n" manifest)
-file(GENERATE OUTPUT ${PROJECT_BINARY_DIR}/bench/manifest.txt CONTENT "${manifest}\n")
 # The viewer in headless Chromium (test/viewer/page_info.cjs): frame rate, latency, bytes.
 find_package(nlohmann_json 3.10 REQUIRED)
 add_executable(bench_viewer bench_viewer.cpp)
@@ -94,3 +91,6 @@ target_compile_definitions(bench_viewer PRIVATE MC_CONFIG_DIR="${MC_CONFIG_DIR}"
   MC_SOURCE_DIR="${PROJECT_SOURCE_DIR}" MC_VIEWER="$<TARGET_FILE:viewer>" MC_MODEL_PUBLISHER="$<TARGET_FILE:model_publisher>")
 add_dependencies(bench_viewer viewer model_publisher)
 mc_benchmark(lines $<TARGET_FILE:bench_viewer>)
+get_property(manifest GLOBAL PROPERTY MC_BENCH_MANIFEST)
+list(JOIN manifest "\n" manifest)
+file(GENERATE OUTPUT ${PROJECT_BINARY_DIR}/bench/manifest.txt CONTENT "${manifest}\n")
