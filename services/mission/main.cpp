@@ -5,11 +5,10 @@
 // A goal is reached segment by segment, each from a stance the controller holds (both feet
 // down, balanced): footsteps from the current soles to the goal on the perceived surfaces
 // (step_planner); if the map does not show the goal yet, to the perceived surface nearest it
-// (subgoal.hpp); the first steps of that plan to contacts and motion (contact_planner, which
-// plans on the same map); executed by whole_body_ctrl; then the map seen from the new stance and
-// again. Any failure leaves the robot in the stance it holds, with the reason on MISSION_STATUS
-// and MC_STATUS. Waiting for answers is bounded by wall time (planners run in wall time);
-// everything else follows the messages' time.
+// (subgoal.hpp: where the way to the goal crosses it); the first steps of that plan to contacts and motion
+// (contact_planner, which plans on the same map); executed by whole_body_ctrl; then the map seen from the new stance
+// and again. Any failure leaves the robot in the stance it holds, with the reason on MISSION_STATUS and MC_STATUS.
+// Waiting for answers is bounded by wall time (planners run in wall time); everything else follows the messages' time.
 #include <cmath>
 #include <optional>
 
@@ -41,7 +40,7 @@ mc::rt::ConfigSchema schema() {
   mc::rt::ConfigSchema s;
   s.add("goal_tolerance", 0.12, "[m] a stance this close (horizontally) to the goal reaches it", 0.001, 10.0);
   s.add("goal_yaw_tolerance", 0.3, "[rad]", 0.001, 3.2);
-  s.add("subgoal_tolerance", 0.15, "[m] of a stance on the way (the surface's centroid)", 0.001, 10.0);
+  s.add("subgoal_tolerance", 0.15, "[m] of a stance on the way (subgoal.hpp)", 0.001, 10.0);
   s.add("steps_per_segment", int64_t{4}, "footsteps executed before the next look and plan", 1.0, 1000.0);
   s.add("map_settle", 1.0, "[s] of state time the map is given after a stance is reached, before planning", 0.0, 60.0);
   s.add("map_wait", 30.0, "[s] of wall time to wait for a first SURFACE_MAP before giving up", 0.1, 3600.0);
@@ -52,6 +51,8 @@ mc::rt::ConfigSchema schema() {
         100.0);
   s.add("subgoal.min_progress", 0.1, "[m] a stance on the way is this much nearer the goal", 0.0, 10.0);
   s.add("subgoal.min_area", 0.04, "[m^2]", 0.0, 100.0);
+  s.add("subgoal.stance_margin", 0.15,
+        "[m] from a stance on the way to its surface's edges (half the sole's length and some; subgoal.hpp)", 0.0, 2.0);
   s.add("feet.left_frame", std::string("l_sole"), "");
   s.add("feet.right_frame", std::string("r_sole"), "");
   return s;
@@ -220,7 +221,7 @@ struct Mission {
         if (!stance(l, r)) return fail("no state");
         std::vector<mc::SurfaceSummary> s;
         for (const mc::MapSurface& m : mc::convert::from_msg(map->get()))
-          s.push_back({m.id, m.centroid, m.normal, m.area});
+          s.push_back({m.id, m.centroid, m.normal, m.area, m.boundary});
         subgoals = mc::subgoals_toward(s, 0.5 * (l.p + r.p), mc::convert::to_pose(goal.goal), subgoal_options);
       }
       if (next_subgoal >= subgoals.size())
@@ -342,6 +343,7 @@ int run(Service& svc) {
   m.contact_retries = static_cast<int>(c.get<int64_t>("contact_retries"));
   m.subgoal_options.min_progress = c.get<double>("subgoal.min_progress");
   m.subgoal_options.min_area = c.get<double>("subgoal.min_area");
+  m.subgoal_options.stance_margin = c.get<double>("subgoal.stance_margin");
   m.left_frame = c.get<std::string>("feet.left_frame");
   m.right_frame = c.get<std::string>("feet.right_frame");
   svc.subscribe<mc::robot_model_t>(mc::channels::ROBOT_MODEL,
