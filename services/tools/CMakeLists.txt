@@ -1,8 +1,12 @@
 add_executable(mc_tool mc_tool.cpp)
 target_link_libraries(mc_tool PRIVATE mc_lcmtypes)
 
+add_library(mc_contact_report contact_report.cpp)
+target_include_directories(mc_contact_report PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
+target_link_libraries(mc_contact_report PUBLIC mc_convert)
+
 add_executable(mc_report mc_report.cpp)
-target_link_libraries(mc_report PRIVATE mc_convert)
+target_link_libraries(mc_report PRIVATE mc_contact_report)
 
 add_executable(mc_fuzz mc_fuzz.cpp)
 target_link_libraries(mc_fuzz PRIVATE mc_lcmtypes)
