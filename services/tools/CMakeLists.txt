@@ -1,7 +1,7 @@
 add_executable(mc_tool mc_tool.cpp)
 target_link_libraries(mc_tool PRIVATE mc_lcmtypes)
 
-add_library(mc_contact_report contact_report.cpp)
+add_library(mc_contact_report contact_report.cpp map_report.cpp)
 target_include_directories(mc_contact_report PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(mc_contact_report PUBLIC mc_convert)
 

@@ -14,13 +14,17 @@
 #include <vector>
 
 #include "contact_report.hpp"
+#include "map_report.hpp"
 #include "mc/channels.hpp"
 #include "mc/controller_status_t.hpp"
 #include "mc/convert/robot_state.hpp"
+#include "mc/footstep_plan_t.hpp"
 #include "mc/model/kinematics.hpp"
 #include "mc/model/urdf_loader.hpp"
 #include "mc/robot_model_t.hpp"
 #include "mc/robot_state_t.hpp"
+#include "mc/scene_t.hpp"
+#include "mc/surface_map_t.hpp"
 #include "mc/whole_body_plan_t.hpp"
 
 namespace {
@@ -50,6 +54,9 @@ plot "com.csv" using 1:2 with lines title "x executed", "com.csv" using 1:5 with
      "com.csv" using 1:3 with lines title "y executed", "com.csv" using 1:6 with lines dt 2 title "y planned", \
      "com.csv" using 1:4 with lines title "z executed", "com.csv" using 1:7 with lines dt 2 title "z planned"
 load "contacts.gp"
+unset object
+load "map.gp"
+load "phases.gp"
 set output "com_error.png"
 set title "CoM error |x_c desired - actual| (the controller's)"
 set ylabel "[mm]"
@@ -98,6 +105,7 @@ int main(int argc, char** argv) {
   std::unique_ptr<mc::Model> model;
   std::unique_ptr<mc::Data> data;
   std::unique_ptr<mc::report::ContactReport> contacts;
+  mc::report::MapReport map;
   std::ofstream com(out + "/com.csv"), torques(out + "/torques.csv");
   std::string plan = "t,x,y,z\n";  // of the last plan
   com << "t,x,y,z,x_planned,y_planned,z_planned\n";
@@ -155,9 +163,20 @@ int main(int argc, char** argv) {
       if (contacts) contacts->on_status(static_cast<double>(m.utime) * 1e-6 - t0, m);
       final_mode = std::to_string(m.mode);
       final_message = m.message;
+    } else if (e->channel == mc::channels::SCENE) {
+      mc::scene_t m;
+      if (decode(e, m)) map.on_scene(m);
+    } else if (e->channel == mc::channels::SURFACE_MAP) {
+      mc::surface_map_t m;
+      if (decode(e, m)) map.on_map(m);
+    } else if (e->channel == mc::channels::FOOTSTEP_PLAN) {
+      mc::footstep_plan_t m;
+      if (decode(e, m)) map.on_footstep_plan(m);
     } else if (e->channel == mc::channels::WHOLE_BODY_PLAN) {
       mc::whole_body_plan_t m;
-      if (!decode(e, m) || m.status != mc::whole_body_plan_t::OK) continue;
+      if (!decode(e, m)) continue;
+      map.on_contact_plan_time(m.planning_time);
+      if (m.status != mc::whole_body_plan_t::OK) continue;
       if (contacts) contacts->on_plan(m);
       ++plans;
       plan = "t,x,y,z\n";
@@ -180,18 +199,19 @@ int main(int argc, char** argv) {
   size_t worst = 0;
   for (size_t j = 0; j < peaks.size(); ++j)
     if (peaks[j] > peaks[worst]) worst = j;
-  const std::vector<std::string> contact_pngs = contacts->write(out);
+  const std::vector<std::string> contact_pngs = contacts->write(out), map_pngs = map.write(out);
   std::ofstream(out + "/report.gp") << kPlot;
   const std::string cmd = "cd '" + out + "' && gnuplot report.gp 2> gnuplot.log";
   const bool plotted = std::system(cmd.c_str()) == 0;
   std::ofstream html(out + "/index.html");
-  char summary[1024];
+  char summary[1536];
   std::snprintf(summary, sizeof(summary),
                 "%.1f s recorded, %d plan(s); largest CoM error %.1f mm; largest torque %.0f %% of its limit (%s); "
-                "final soles: left (%.3f, %.3f, %.3f), right (%.3f, %.3f, %.3f) m; contacts: %s; controller: %s",
+                "final soles: left (%.3f, %.3f, %.3f), right (%.3f, %.3f, %.3f) m; contacts: %s; %s%scontroller: %s",
                 final_t, plans, 1e3 * max_error, peaks.empty() ? 0.0 : 100 * peaks[worst],
                 peaks.empty() ? "-" : model->joints[worst].name.c_str(), final_left.x(), final_left.y(), final_left.z(),
-                final_right.x(), final_right.y(), final_right.z(), contacts->summary().c_str(), final_message.c_str());
+                final_right.x(), final_right.y(), final_right.z(), contacts->summary().c_str(), map.summary().c_str(),
+                map.summary().empty() ? "" : "; ", final_message.c_str());
   html << "<!doctype html><html><head><meta charset=\"utf-8\"><title>mc demo report</title></head><body>\n"
        << "<h1>Stairs climb with the handrail</h1>\n<p>" << summary << "</p>\n";
   if (std::ifstream(out + "/viewer.png").good())  // the demo's screenshot of the viewer at the end
@@ -199,6 +219,7 @@ int main(int argc, char** argv) {
             "(<code>scripts/mc view LOG</code> plays the recording).</p>\n";
   html << "<p>" << contacts->phase_legend() << "</p>\n";
   std::vector<std::string> pngs = {"com_xz.png", "com_t.png"};
+  pngs.insert(pngs.end(), map_pngs.begin(), map_pngs.end());
   pngs.insert(pngs.end(), contact_pngs.begin(), contact_pngs.end());
   for (const char* png : {"com_error.png", "torques.png", "torque_peaks.png"}) pngs.push_back(png);
   for (const std::string& png : pngs) html << "<p><img src=\"" << png << "\" width=\"1000\"></p>\n";
