@@ -139,7 +139,7 @@ target_compile_definitions(test_contact_planner_udp PRIVATE MC_CONFIG_DIR="${MC_
 add_dependencies(test_contact_planner_udp contact_planner model_publisher bullet_sim)
 gtest_discover_tests(test_contact_planner_udp DISCOVERY_MODE PRE_TEST TEST_PREFIX udp. PROPERTIES TIMEOUT 300)
 
-add_executable(test_contact_report services/test_contact_report.cpp)
+add_executable(test_contact_report services/test_contact_report.cpp services/test_map_report.cpp)
 target_link_libraries(test_contact_report PRIVATE mc_contact_report GTest::gtest_main)
 target_compile_definitions(test_contact_report PRIVATE MC_CONFIG_DIR="${MC_CONFIG_DIR}")
 gtest_discover_tests(test_contact_report DISCOVERY_MODE PRE_TEST)

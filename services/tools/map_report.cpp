@@ -85,11 +85,12 @@ std::vector<double> MapReport::edge_errors() const {
     if (!face) continue;
     // the faces standing on this one: their footprints end it
     std::vector<const Face*> above;
+    auto touches = [](const Face& a, const Face& b) {
+      return std::any_of(a.corners.begin(), a.corners.end(),
+                         [&](const Vec2& p) { return inside(b.corners, p) || to_polygon(p, b.corners) < 1e-6; });
+    };
     for (const Face& g : all)
-      if (g.z > face->z + 0.02 && std::any_of(g.corners.begin(), g.corners.end(), [&](const Vec2& p) {
-            return inside(face->corners, p) || to_polygon(p, face->corners) < 1e-6;
-          }))
-        above.push_back(&g);
+      if (g.z > face->z + 0.02 && (touches(g, *face) || touches(*face, g))) above.push_back(&g);
     for (const auto& b : s.boundary) {
       const Vec2 v(b[0], b[1]);
       double d = to_polygon(v, face->corners);
