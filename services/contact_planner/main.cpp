@@ -60,6 +60,10 @@ mc::rt::ConfigSchema schema() {
         "[m] (x, y) stances keep each sole's centre of pressure this far inside it", 0.0);
   s.add("stance.friction_scale", 0.85, "stances keep tangential forces within this share of the friction cone", 0.01,
         1.0);
+  s.add("stance.single_support_torque_scale", 0.8,
+        "on one contact, stances and path nodes keep each joint's torque within this share of its limit (the rest is "
+        "the controller's)",
+        0.01, 1.0);
   s.add("stance.max_restarts", int64_t{8}, "IK restarts with growing perturbations", 0.0, 1000.0);
   s.add("path.swing_clearance", 0.05,
         "[m] a moving foot goes through stances with its sole this far above the higher placement; 0: none", 0.0);
@@ -390,6 +394,7 @@ int run(Service& svc) {
   o.stance.max_restarts = static_cast<int>(cfg.get<int64_t>("stance.max_restarts"));
   o.cop_margin = vec2("stance.cop_margin");
   o.friction_scale = cfg.get<double>("stance.friction_scale");
+  o.single_support_torque_scale = cfg.get<double>("stance.single_support_torque_scale");
   o.swing_clearance = cfg.get<double>("path.swing_clearance");
   o.path.step = cfg.get<double>("path.epsilon");
   o.path.use_null_space = cfg.get<bool>("path.null_space");

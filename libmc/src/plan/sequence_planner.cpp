@@ -147,7 +147,12 @@ SequencePlan plan_sequence(const Model& model, CollisionChecker* checker, const 
           return plan;
         }
       }
-  SequencePlan plan = plan_all_transitions(model, checker, planning, start, options, t0);
+  // ... and, on a single contact, every joint's torque within its share of the limit, at the
+  // stances and path nodes
+  SequencePlanOptions scaled = options;
+  scaled.stance.force.single_contact_torque_scale *= options.single_support_torque_scale;
+  scaled.path.force = scaled.stance.force;
+  SequencePlan plan = plan_all_transitions(model, checker, planning, start, scaled, t0);
   plan.sequence = sequence;
   plan.planning_time = std::chrono::duration<double>(Clock::now() - t0).count();
   return plan;

@@ -41,6 +41,7 @@ struct CbirrtOptions {
   double edge_tolerance = 1e-4;      // [m, rad] of a chord between consecutive path points
   int shortcut_attempts = 50;
   std::vector<Contact> free_contacts;  // of free end effectors that start or end the path in contact
+  ForceDistributionOptions force;      // of every node's stability check (e.g. its torque limits' scale)
 };
 
 struct CbirrtResult {

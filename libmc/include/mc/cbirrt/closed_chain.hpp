@@ -73,6 +73,8 @@ class ChainValidity {
   // `clearance` from everything.
   void allow_free(const std::vector<Contact>& contacts, double depth = 0.002, double clearance = 0.01,
                   double near = 0.05, double near_clearance = 0.004);
+  // The stability check's force distribution (its torque limits' scale, weights).
+  void set_force_options(const ForceDistributionOptions& options) { force_.options = options; }
 
  private:
   const Model& model_;

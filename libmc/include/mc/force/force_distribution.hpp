@@ -34,6 +34,10 @@ struct ForceDistributionOptions {
                                   // of the feet against each other to the friction limits
   double torque_weight = 10.0;    // diagonal of Q for moment components [1/(N m)^2]
   bool torque_limits = true;      // eq. (17) with the model's effort limits (joints without one are free)
+  // ... scaled by this when a single contact holds the robot: eq. (26) then fixes its wrench, and
+  // a joint the plan loads to its limit leaves a controller no torque for its compliance (a
+  // planner keeps the rest for the controller; with more contacts it can shift load instead)
+  double single_contact_torque_scale = 1;
   double exact_tolerance = 1e-9;  // e_qp below this (relative to |w|) counts as an exact solution
   // Start each QP from the previous solve's active set (qp::Options::warm_start): the same
   // answer in fewer iterations when a QP repeats with small changes (a controller's ticks, the

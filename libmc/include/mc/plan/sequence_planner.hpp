@@ -50,6 +50,13 @@ struct SequencePlanOptions {
   // ... and their tangential forces within this share of the friction cone (7): a stance at the
   // cone's edge left the controller no room for its compliance forces, and the sole crept.
   double friction_scale = 0.85;
+  // ... and, where a single contact holds the robot, each joint's torque within this share of its
+  // limit (17), at every stance and path node. On one sole eq. (26) fixes the contact wrench, so
+  // a joint the plan loads to its limit leaves the controller no torque for its compliance
+  // wrench and the swing leg's momentum: a stance on one foot with the knee at 97 % of its limit
+  // held the perceived climb at its first lift (residual of (26) 5.1 N). With more contacts the
+  // controller can shift load between them, and the plans keep the full limits.
+  double single_support_torque_scale = 0.8;
   // On a single sole the CoM's horizontal acceleration a moves the centre of pressure by h a / g
   // (the linear inverted pendulum, h the CoM's height above the sole): segments held by one sole
   // are slowed until that shift stays within this share of cop_margin, per axis of the sole. The
