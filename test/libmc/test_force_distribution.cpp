@@ -187,6 +187,40 @@ TEST(ForceDistribution, TorqueLimitsBind) {
   EXPECT_LE(std::fabs(r.tau[weak.joint("l_knee")]), 5.0 + 1e-9);
 }
 
+// A planner's torque margin on one contact (single_contact_torque_scale): on a single sole (26)
+// fixes the wrench, so a scaled limit below the knee's load leaves a residual; with both soles
+// the scale does not apply.
+TEST(ForceDistribution, TheSingleContactTorqueScaleBindsOnOneSoleOnly) {
+  Standing s;
+  for (const char* side : {"l_", "r_"}) {
+    s.c.q[s.m.joint(std::string(side) + "hip_pitch")] = -0.3;
+    s.c.q[s.m.joint(std::string(side) + "knee")] = 0.6;
+    s.c.q[s.m.joint(std::string(side) + "ankle_pitch")] = -0.3;
+  }
+  s.update();
+  // One sole wide enough to hold the CoM between the feet, on ankles strong enough for it
+  Contact wide = s.foot("r_sole");
+  wide.rect_min = Eigen::Vector2d(-0.1, -0.1), wide.rect_max = Eigen::Vector2d(0.1, 0.3);
+  Model strong = s.m;
+  for (const char* j : {"r_ankle_roll", "r_ankle_pitch", "r_hip_roll"})
+    strong.joints[strong.joint(j)].effort_limit = 1e4;
+  ForceDistribution full;
+  full.set_contacts(strong, s.d, {wide});
+  const auto& one = full.quasi_static();
+  ASSERT_EQ(one.status, ForceDistributionResult::Status::kExact) << one.message;
+  const int knee = strong.joint("r_knee");
+  const double load = std::fabs(one.tau[knee]) / strong.joints[knee].effort_limit;
+  ASSERT_GT(load, 0.1);
+  ForceDistribution scaled;
+  scaled.options.single_contact_torque_scale = 0.5 * load;
+  scaled.set_contacts(strong, s.d, {wide});
+  const auto& r = scaled.quasi_static();
+  EXPECT_EQ(r.status, ForceDistributionResult::Status::kResidual);
+  EXPECT_LE(std::fabs(r.tau[knee]), 0.5 * load * strong.joints[knee].effort_limit + 1e-9);
+  scaled.set_contacts(strong, s.d, {s.foot("l_sole"), s.foot("r_sole")});
+  EXPECT_EQ(scaled.quasi_static().status, ForceDistributionResult::Status::kExact);
+}
+
 TEST(ContactModel, InequalitiesMatchEquations6To9) {
   Contact c;
   c.friction = 0.5, c.torsional_friction = 0.02, c.min_normal_force = 5;
