@@ -14,7 +14,8 @@ namespace mc::report {
 namespace {
 
 constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
-// below this normal force a centre of pressure is noise (the foot's own weight is about 15 N)
+// below this normal force a centre of pressure or a cone use is noise (the foot's own weight is
+// about 15 N; a sole lifting off passes through every ratio)
 constexpr double kCopMinForce = 30;
 
 std::string fmt(const char* f, double v) {
@@ -166,7 +167,7 @@ void ContactReport::on_state(double t, const robot_state_t& state, const Data& d
       continue;
     }
     v[kNormal] = f.z(), v[kTangential] = f.head<2>().norm();
-    if (f.z() > 1.0 && e.friction > 0) {
+    if (f.z() > kCopMinForce && e.friction > 0) {  // a sole barely touching has no meaningful ratio
       v[kConeUse] = v[kTangential] / (e.friction * f.z());
       if (e.loaded) e.max_cone_use = std::max(e.max_cone_use, v[kConeUse]);
     }
@@ -274,8 +275,8 @@ std::vector<std::string> ContactReport::write(const std::string& dir) const {
   }
   plot("contact_forces.png", "Contact forces in each end effector's frame (force/torque sensors)", "[N]", forces);
   if (!cone.empty()) cone.push_back("1 with lines lc rgb \"black\" dt 3 title \"cone edge\"");
-  plot("friction_use.png", "Friction cone use |f_t| / (mu f_n) of each sole (7)", "", cone);
-  plot("cop.png", "Centre of pressure in each sole (9) where f_n > 30 N; rectangles [mm]: " + rectangles, "[mm]", cop);
+  plot("friction_use.png", "Friction cone use |f_t| / (mu f_n) of each sole (7), where f_n > 30 N", "", cone);
+  plot("cop.png", "Centre of pressure in each sole (9) where f_n > 30 N\\nrectangles [mm]: " + rectangles, "[mm]", cop);
   plot("wrench_plan.png", "Normal force (hands: |f|), planned (the plan's waypoints) against measured", "[N]", planned);
   plot("slides.png", "Slide of each fully loaded contact from where it was loaded", "[mm]", slides);
   std::ofstream(dir + "/contacts.gp") << gp.str();

@@ -36,8 +36,10 @@ double to_polygon(const Vec2& p, const std::vector<Vec2>& poly) {
 
 double percentile(std::vector<double> v, double q) {
   if (v.empty()) return std::nan("");
-  std::sort(v.begin(), v.end());
-  return v[std::min(v.size() - 1, static_cast<size_t>(q * static_cast<double>(v.size())))];
+  std::sort(v.begin(), v.end());  // linear between the two nearest ranks
+  const double pos = q * static_cast<double>(v.size() - 1);
+  const size_t i = static_cast<size_t>(pos);
+  return i + 1 < v.size() ? v[i] + (pos - static_cast<double>(i)) * (v[i + 1] - v[i]) : v[i];
 }
 
 std::string fmt(const char* f, double v) {
