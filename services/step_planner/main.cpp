@@ -30,6 +30,10 @@ mc::rt::ConfigSchema schema() {
   s.add("foot.length", 0.18, "[m] of the sole (TORO: its contact rectangle)", 0.01, 1.0);
   s.add("foot.width", 0.09, "[m]", 0.01, 1.0);
   s.add("foot.margin", 0.01, "[m] added on every side: perception errors (Sec. VIII)", 0.0, 0.2);
+  s.add("foot.clearance", 0.015,
+        "[m] the footprint grown by this stays out from under other surfaces (a toe short of the next riser): at least "
+        "the clearance contact_planner's stances keep from what a sole does not stand on (1 cm), and some",
+        0.0, 0.2);
   s.add("w0", 1.0, "eq. (2): distance to the goal [1/m]", 0.0);
   s.add("w1", 0.3, "eq. (2): heading to the goal [1/rad]", 0.0);
   s.add("w2", 0.5, "eq. (3): height changes [1/m]", 0.0);
@@ -81,6 +85,7 @@ int main(int argc, char** argv) {
         p.foot.margin = c.get<double>("foot.margin");
         p.w0 = c.get<double>("w0"), p.w1 = c.get<double>("w1"), p.w2 = c.get<double>("w2");
         p.max_tilt = c.get<double>("max_tilt");
+        const double clearance = c.get<double>("foot.clearance");
         p.max_expansions = static_cast<int>(c.get<int64_t>("max_expansions"));
         p.time_limit = c.get<double>("time_limit");
         const mc::FootstepSearch search(capability.steps(), p);
@@ -114,12 +119,12 @@ int main(int argc, char** argv) {
                                              std::vector<mc::StepSurface> s;
                                              for (const mc::MapSurface& ms : mc::convert::from_msg(m))
                                                s.push_back({ms.id, ms.centroid, ms.normal, ms.boundary});
-                                             index = mc::SupportIndex(s, p.max_tilt);
+                                             index = mc::SupportIndex(s, p.max_tilt, 0.1, 1.0, clearance);
                                              surfaces_utime = m.utime;
                                            });
         else
           svc.subscribe<mc::scene_t>(mc::channels::SCENE, [&](const mc::scene_t& m, const mc::rt::Received&) {
-            index = mc::SupportIndex(scene_tops(m), p.max_tilt);
+            index = mc::SupportIndex(scene_tops(m), p.max_tilt, 0.1, 1.0, clearance);
             surfaces_utime = m.utime;
           });
         svc.subscribe<mc::footstep_request_t>(
