@@ -82,6 +82,7 @@ int main(int argc, char** argv) {
         std::shared_ptr<const mc::Model> model;
         std::optional<mc::Data> data;
         std::string model_hash;
+        std::map<std::string, double> friction;  // of the SCENE shapes: the friction cones
         std::vector<std::string> joint_names;
         int64_t last_state_utime = 0;
         const int64_t state_period_us = static_cast<int64_t>(0.5e6 / web.max_state_rate);  // twice the browsers' rate
@@ -117,7 +118,7 @@ int main(int argc, char** argv) {
                                       mc::center_of_mass(*model, *data);
                                       for (int k = 0; k < 3; ++k) com[k] = data->com[k];
                                     }
-                                    server.set_state(mc::viewer::state_json(s, com, r.receive_utime));
+                                    server.set_state(mc::viewer::state_json(s, com, r.receive_utime, friction));
                                   });
         const int depth_stride = static_cast<int>(c.get<int64_t>("depth_stride"));
         const auto depth_period_us = static_cast<int64_t>(c.get<double>("depth_period") * 1e6);
@@ -136,6 +137,8 @@ int main(int argc, char** argv) {
                                   });
         listen<mc::scene_t>(svc, from_log, mc::channels::SCENE, [&](const mc::scene_t& m, const mc::rt::Received&) {
           server.set_layer("scene", mc::viewer::scene_json(m));
+          friction.clear();
+          for (const mc::shape_t& shape : m.shapes) friction[shape.name] = shape.friction;
         });
         listen<mc::surface_map_t>(svc, from_log, mc::channels::SURFACE_MAP,
                                   [&](const mc::surface_map_t& m, const mc::rt::Received&) {

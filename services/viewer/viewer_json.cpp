@@ -189,7 +189,8 @@ std::string joint_names_json(const robot_state_t& m) {
   return text(json{{"type", "joint_names"}, {"names", m.joint_name}});
 }
 
-std::string state_json(const robot_state_t& m, const double com[3], int64_t receive_us) {
+std::string state_json(const robot_state_t& m, const double com[3], int64_t receive_us,
+                       const std::map<std::string, double>& friction) {
   // The hot path (up to 60 Hz per browser): written by hand, fixed precision.
   std::string s;
   s.reserve(160 + 10 * m.joint_position.size() + 60 * m.link_contacts.size());
@@ -222,9 +223,10 @@ std::string state_json(const robot_state_t& m, const double com[3], int64_t rece
   for (size_t i = 0; i < m.link_contacts.size(); ++i) {
     const link_contact_t& c = m.link_contacts[i];
     if (i) s += ',';
-    const double v[7] = {c.position[0], c.position[1], c.position[2], c.normal[0],
-                         c.normal[1],   c.normal[2],   c.normal_force};
-    arr(v, 7, "%.4f");
+    const auto mu = friction.find(c.other);
+    const double v[8] = {c.position[0], c.position[1], c.position[2],  c.normal[0],
+                         c.normal[1],   c.normal[2],   c.normal_force, mu == friction.end() ? 0.0 : mu->second};
+    arr(v, 8, "%.4f");
   }
   s += "]}";
   return s;

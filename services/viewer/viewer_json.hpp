@@ -38,7 +38,9 @@ std::string plan_json(const whole_body_plan_t& m, const Model* model, int max_po
 std::string joint_names_json(const robot_state_t& m);
 // `com`: the whole-body centre of mass computed from the state ([0] NaN when unknown);
 // `receive_us`: wall time the state arrived (for the page's latency figure).
-std::string state_json(const robot_state_t& m, const double com[3], int64_t receive_us);
+// friction: of the SCENE's shapes by name, for each contact's friction cone (0: unknown, no cone)
+std::string state_json(const robot_state_t& m, const double com[3], int64_t receive_us,
+                       const std::map<std::string, double>& friction = {});
 // The heartbeats (each service's latest MC_STATUS and its age [s]), the controller's status and
 // the mission's.
 std::string status_json(const std::map<std::string, std::pair<service_status_t, double>>& services,

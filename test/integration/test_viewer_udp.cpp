@@ -63,6 +63,10 @@ TEST(ViewerUdp, TwoBrowsersShowWhatWasPublishedAndAReconnectGetsItAllAgain) {
     ASSERT_EQ(i["surfaceIds"].size(), static_cast<size_t>(surfaces.num_surfaces));
     EXPECT_EQ(i["surfaceIds"][0].get<int64_t>(), surfaces.surfaces[0].id);
     EXPECT_EQ(i["joints"].get<int>(), model.nq());
+    EXPECT_EQ(i["contacts"].get<int>(), 2);
+    // a cone of the ground's friction (stairs_paper.yaml: 0.8), none for what the SCENE does not name
+    ASSERT_EQ(i["coneMu"].size(), 1u) << i["coneMu"].dump();
+    EXPECT_NEAR(i["coneMu"][0].get<double>(), 0.8, 1e-9);
     // The robot's root link where the state put it: its world transform in the scene graph
     // (the state's 5 decimals).
     const auto p = i["robotWorldPosition"];

@@ -144,6 +144,14 @@ inline robot_state_t state_message(const Model& model, int64_t utime, double x, 
   s.joint_velocity.assign(s.joint_name.size(), 0.0);
   s.joint_effort.assign(s.joint_name.size(), 0.0);
   s.imu.orientation[0] = 1;
+  // the left sole on the scene's ground, the right on something the SCENE does not name
+  for (const char* other : {"ground", "not_in_the_scene"}) {
+    link_contact_t c{};
+    c.link = other[0] == 'g' ? "l_foot" : "r_foot", c.other = other;
+    c.position[0] = x, c.normal[2] = 1, c.normal_force = 300;
+    s.link_contacts.push_back(c);
+  }
+  s.num_link_contacts = 2;
   return s;
 }
 

@@ -341,7 +341,8 @@ function applyState(m) {
     comLine.computeLineDistances();
   }
   comMarker.visible = comShadow.visible = comLine.visible = !!m.com;
-  // Contact forces as arrows along the normal, length in FORCE_SCALE; friction cones (mu 0.5) on demand.
+  // Contact forces as arrows along the normal, length in FORCE_SCALE; on demand, friction cones of
+  // the touched shape's mu (c[7], from the SCENE; none when unknown).
   m.contacts.forEach((c, i) => {
     if (!arrows[i]) {
       arrows[i] = new THREE.ArrowHelper(new THREE.Vector3(0, 0, 1), new THREE.Vector3(), 0.1, 0xff40c0, 0.03, 0.02);
@@ -357,7 +358,8 @@ function applyState(m) {
     arrows[i].visible = true;
     cones[i].position.copy(origin);
     cones[i].quaternion.setFromUnitVectors(new THREE.Vector3(0, -1, 0), n.clone().negate());
-    cones[i].visible = true;
+    cones[i].scale.set(c[7] / 0.5, 1, c[7] / 0.5);  // the geometry's radius / height is 0.5
+    cones[i].visible = c[7] > 0;
   });
   for (let i = m.contacts.length; i < arrows.length; ++i) arrows[i].visible = cones[i].visible = false;
   shown.contacts = m.contacts.length;
@@ -439,6 +441,7 @@ window.mcViewer = {
     surfaces: shown.surfaces, surfaceIds: shown.surfaceIds, voxels: shown.voxels, depthPoints: shown.depthPoints, depthMean: shown.depthMean, frameMs: shown.frameMs, footsteps: shown.footsteps,
     planPoints: shown.planPoints, stances: shown.stances, statesApplied: shown.statesApplied, lastUtime: shown.lastUtime,
     base: shown.base, com: shown.com, contacts: shown.contacts, mode: shown.mode,
+    coneMu: cones.filter((c) => c.visible).map((c) => c.scale.x * 0.5),
     services: shown.services.map((s) => s.name), frames: shown.frames, fps: shown.fps,
     latencyP50Ms: median(shown.latencies), stateBytesPerS: shown.stateBytesPerS, layerMessages: shown.layerMessages,
     robotWorldPosition: shown.robot ? (shown.robot.updateMatrixWorld(true), shown.robot.getWorldPosition(new THREE.Vector3()).toArray()) : null,
