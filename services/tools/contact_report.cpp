@@ -6,6 +6,7 @@
 #include <fstream>
 #include <limits>
 #include <sstream>
+#include <tuple>
 
 #include "mc/convert/geometry.hpp"
 #include "mc/model/kinematics.hpp"
@@ -119,20 +120,20 @@ int ContactReport::sensor_for(const EndEffector& e, const robot_state_t& state) 
   return -1;
 }
 
-double ContactReport::planned_normal(const std::string& ee, bool unilateral) const {
-  if (plan_id_ < 0) return kNaN;
+bool ContactReport::planned_wrench(const std::string& ee, Eigen::Matrix<double, 6, 1>& f) const {
+  if (plan_id_ < 0) return false;
   const whole_body_plan_t& p = plans_.at(plan_id_);
   // past its last waypoint the controller loads the final set itself (plan_reference.hpp)
-  if (plan_time_ > p.waypoints.back().time) return kNaN;
+  if (plan_time_ > p.waypoints.back().time) return false;
   const size_t i = interval(p, plan_time_);
   const auto& a = p.waypoints[i];
-  Eigen::Matrix<double, 6, 1> f = waypoint_wrench(p, a, ee);
+  f = waypoint_wrench(p, a, ee);
   if (i + 1 < p.waypoints.size() && p.waypoints[i + 1].time > a.time) {
     const auto& b = p.waypoints[i + 1];
     const double s = std::clamp((plan_time_ - a.time) / (b.time - a.time), 0.0, 1.0);
     f = (1 - s) * f + s * waypoint_wrench(p, b, ee);
   }
-  return unilateral ? f[2] : f.head<3>().norm();
+  return true;
 }
 
 void ContactReport::on_state(double t, const robot_state_t& state, const Data& data) {
@@ -152,7 +153,13 @@ void ContactReport::on_state(double t, const robot_state_t& state, const Data& d
     } else {
       e.anchored = false;
     }
-    v[kPlannedNormal] = planned_normal(e.name, e.unilateral);
+    Eigen::Matrix<double, 6, 1> planned;
+    if (planned_wrench(e.name, planned)) {
+      v[kPlannedNormal] = e.unilateral ? planned[2] : planned.head<3>().norm();
+      if (e.unilateral) v[kPlannedTangential] = planned.head<2>().norm();
+      if (e.unilateral && planned[2] > kCopMinForce)
+        v[kPlannedCopX] = -planned[4] / planned[2], v[kPlannedCopY] = planned[3] / planned[2];
+    }
     const int s = sensor_for(e, state);
     if (s < 0) continue;
     // the sensor's wrench (environment on robot, sensor frame, about its origin) in the end
@@ -201,7 +208,8 @@ std::vector<std::string> ContactReport::write(const std::string& dir) const {
   {
     std::ofstream csv(dir + "/contacts.csv");
     csv << "t";
-    static const char* kNames[] = {"fn", "ft", "cone_use", "cop_x", "cop_y", "fn_planned", "slide"};
+    static const char* kNames[] = {"fn",         "ft",         "cone_use",      "cop_x",         "cop_y",
+                                   "fn_planned", "ft_planned", "cop_x_planned", "cop_y_planned", "slide"};
     for (const EndEffector& e : ees_)
       for (const char* n : kNames) csv << "," << e.name << "_" << n;
     csv << "\n";
@@ -249,7 +257,7 @@ std::vector<std::string> ContactReport::write(const std::string& dir) const {
     for (size_t k = 0; k < lines.size(); ++k) gp << (k ? ", \\\n     " : "") << lines[k];
     gp << "\n";
   };
-  std::vector<std::string> forces, cone, cop, planned, slides;
+  std::vector<std::string> forces, cone, cop, planned, planned_cop, slides;
   std::string rectangles;  // of the soles, for the CoP plot's title
   for (size_t i = 0; i < ees_.size(); ++i) {
     const EndEffector& e = ees_[i];
@@ -263,6 +271,18 @@ std::vector<std::string> ContactReport::write(const std::string& dir) const {
                      "\"");
     if (!e.unilateral) continue;
     forces.push_back(data + col(i, kTangential) + " with lines dt 2" + lc + " title \"" + e.name + " tangential\"");
+    planned.push_back(data + col(i, kTangential) + " with lines lw 0.5" + lc + " title \"" + e.name +
+                      " tangential measured\"");
+    planned.push_back(data + col(i, kPlannedTangential) + " with lines lw 0.5 dt 3" + lc + " title \"" + e.name +
+                      " tangential planned\"");
+    for (const auto& [measured, plan, axis] :
+         {std::tuple<int, int, const char*>{kCopX, kPlannedCopX, "x"}, {kCopY, kPlannedCopY, "y"}}) {
+      const std::string w = axis[0] == 'x' ? " lw 2" : " lw 1";
+      planned_cop.push_back("\"contacts.csv\" using 1:(1000*$" + col(i, measured) + ") with lines" + w + lc +
+                            " title \"" + e.name + " " + axis + " measured\"");
+      planned_cop.push_back("\"contacts.csv\" using 1:(1000*$" + col(i, plan) + ") with lines dt 2" + w + lc +
+                            " title \"" + e.name + " " + axis + " planned\"");
+    }
     cone.push_back(data + col(i, kConeUse) + " with lines" + lc + " title \"" + e.name + " (mu " +
                    fmt("%.2f", e.friction) + ")\"");
     cop.push_back("\"contacts.csv\" using 1:(1000*$" + col(i, kCopX) + ") with lines" + lc + " title \"" + e.name +
@@ -277,7 +297,10 @@ std::vector<std::string> ContactReport::write(const std::string& dir) const {
   if (!cone.empty()) cone.push_back("1 with lines lc rgb \"black\" dt 3 title \"cone edge\"");
   plot("friction_use.png", "Friction cone use |f_t| / (mu f_n) of each sole (7), where f_n > 30 N", "", cone);
   plot("cop.png", "Centre of pressure in each sole (9) where f_n > 30 N\\nrectangles [mm]: " + rectangles, "[mm]", cop);
-  plot("wrench_plan.png", "Normal force (hands: |f|), planned (the plan's waypoints) against measured", "[N]", planned);
+  plot("wrench_plan.png", "Normal (hands: |f|) and tangential force, planned (the plan's waypoints) against measured",
+       "[N]", planned);
+  plot("cop_plan.png", "Centre of pressure in each sole, planned against measured (the controller's compliance)",
+       "[mm]", planned_cop);
   plot("slides.png", "Slide of each fully loaded contact from where it was loaded", "[mm]", slides);
   std::ofstream(dir + "/contacts.gp") << gp.str();
   return pngs;

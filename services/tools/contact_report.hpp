@@ -54,14 +54,27 @@ class ContactReport {
     double start = 0, end = 0;
     std::string members;  // the contact set's labels, "L1 R1 H1"
   };
-  enum Column { kNormal, kTangential, kConeUse, kCopX, kCopY, kPlannedNormal, kSlide, kColumns };
+  enum Column {
+    kNormal,
+    kTangential,
+    kConeUse,
+    kCopX,
+    kCopY,
+    kPlannedNormal,
+    kPlannedTangential,
+    kPlannedCopX,
+    kPlannedCopY,
+    kSlide,
+    kColumns
+  };
   struct Sample {
     double t = 0;
     std::vector<std::array<double, kColumns>> values;  // per end effector, NaN where none
   };
 
   size_t end_effector(const std::string& name);
-  double planned_normal(const std::string& ee, bool unilateral) const;
+  // the plan's wrench of `ee` at the controller's plan time (contact frame); false without one
+  bool planned_wrench(const std::string& ee, Eigen::Matrix<double, 6, 1>& f) const;
   int sensor_for(const EndEffector& e, const robot_state_t& state) const;
   std::vector<std::string> colours() const;
 

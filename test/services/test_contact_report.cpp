@@ -61,6 +61,8 @@ struct Fixture {
       w.time = t, w.contact_set = 0, w.num_wrenches = 1;
       wrench_t f{};
       f.force[2] = t == 0 ? 400 : 600;
+      // 10 % of it tangential, the centre of pressure at (10, 20) mm
+      f.force[0] = 0.1 * f.force[2], f.torque[1] = -0.01 * f.force[2], f.torque[0] = 0.02 * f.force[2];
       w.wrenches = {f};
       p.waypoints.push_back(w);
     }
@@ -99,10 +101,10 @@ TEST(ContactReport, TheSensorWrenchComesBackInTheSoleAsForcesConeUseAndCentreOfP
   const std::string dir = ::testing::TempDir() + "/contact_report";
   std::filesystem::create_directories(dir);
   const std::vector<std::string> pngs = r.write(dir);
-  EXPECT_EQ(pngs.size(), 5u);
+  EXPECT_EQ(pngs.size(), 6u);
   const auto rows = read_csv(dir + "/contacts.csv");
   ASSERT_EQ(rows.size(), 2u);
-  ASSERT_EQ(rows[0].size(), 8u);
+  ASSERT_EQ(rows[0].size(), 11u);
   EXPECT_EQ(rows[0][1], "l_sole_fn");
   const auto& v = rows[1];
   // the report prints 6 significant digits
@@ -112,7 +114,10 @@ TEST(ContactReport, TheSensorWrenchComesBackInTheSoleAsForcesConeUseAndCentreOfP
   EXPECT_NEAR(std::stod(v[4]), 0.02, 1e-7);
   EXPECT_NEAR(std::stod(v[5]), -0.01, 1e-7);
   EXPECT_NEAR(std::stod(v[6]), 450, 1e-3) << "the plan's wrench a quarter of the way from 400 to 600 N";
-  EXPECT_EQ(std::stod(v[7]), 0.0) << "just loaded: no slide yet";
+  EXPECT_NEAR(std::stod(v[7]), 45, 1e-4);
+  EXPECT_NEAR(std::stod(v[8]), 0.01, 1e-7) << "the plan's centre of pressure";
+  EXPECT_NEAR(std::stod(v[9]), 0.02, 1e-7);
+  EXPECT_EQ(std::stod(v[10]), 0.0) << "just loaded: no slide yet";
 }
 
 TEST(ContactReport, ALoadedSoleThatMovesHasSlidAndABandPerPhase) {
