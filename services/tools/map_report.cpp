@@ -52,7 +52,11 @@ std::string fmt(const char* f, double v) {
 
 void MapReport::on_footstep_plan(const footstep_plan_t& plan) {
   step_times_.push_back(plan.planning_time);
-  if (plan.status == footstep_plan_t::OK && plan.num_steps > 0) steps_ = plan, has_steps_ = true;
+  if (plan.status != footstep_plan_t::OK || plan.num_steps == 0) return;
+  steps_ = plan, has_steps_ = true;
+  for (const footstep_t& f : plan.steps)
+    if (std::find(stepped_on_.begin(), stepped_on_.end(), f.surface_id) == stepped_on_.end())
+      stepped_on_.push_back(f.surface_id);
 }
 
 std::vector<MapReport::Face> MapReport::faces() const {
@@ -73,11 +77,12 @@ std::vector<MapReport::Face> MapReport::faces() const {
   return out;
 }
 
-std::vector<double> MapReport::edge_errors() const {
+std::vector<double> MapReport::edge_errors(bool stepped_on) const {
   std::vector<double> errors;
   if (!has_map()) return errors;
   const std::vector<Face> all = faces();
   for (const support_surface_t& s : map_.surfaces) {
+    if (stepped_on && std::find(stepped_on_.begin(), stepped_on_.end(), s.id) == stepped_on_.end()) continue;
     const Vec2 c(s.centroid[0], s.centroid[1]);
     const Face* face = nullptr;
     for (const Face& f : all)
@@ -162,9 +167,11 @@ std::string MapReport::summary() const {
   std::string s;
   if (has_map()) {
     const std::vector<double> e = edge_errors();
+    const std::vector<double> on = edge_errors(true);
     s += "map: " + std::to_string(map_.num_surfaces) + " surfaces, edge error p95 " +
          fmt("%.1f", 1000 * percentile(e, 0.95)) + " mm, median " + fmt("%.1f", 1000 * percentile(e, 0.5)) +
-         " mm over " + std::to_string(e.size()) + " boundary points on edges";
+         " mm over " + std::to_string(e.size()) + " boundary points on edges; on the surfaces stepped on: p95 " +
+         fmt("%.1f", 1000 * percentile(on, 0.95)) + " mm over " + std::to_string(on.size()) + " points";
   }
   if (!step_times_.empty())
     s += std::string(s.empty() ? "" : "; ") + std::to_string(step_times_.size()) + " footstep plans, median " +

@@ -26,8 +26,9 @@ class MapReport {
   void on_contact_plan_time(double seconds) { contact_times_.push_back(seconds); }
   bool has_map() const { return has_map_ && has_scene_; }
 
-  // [m] per vertex on an edge, over the map's surfaces that match a true face
-  std::vector<double> edge_errors() const;
+  // [m] per vertex on an edge, over the map's surfaces that match a true face (stepped_on: only
+  // those a footstep plan put a foot on)
+  std::vector<double> edge_errors(bool stepped_on = false) const;
   // Into `dir`: truth.csv, map.csv, footsteps.csv, map.gp (map_top.png); the PNG written.
   std::vector<std::string> write(const std::string& dir) const;
   std::string summary() const;
@@ -46,6 +47,7 @@ class MapReport {
   footstep_plan_t steps_{};
   bool has_steps_ = false;
   std::vector<double> step_times_, contact_times_;
+  std::vector<int64_t> stepped_on_;  // surface ids of every footstep planned
 };
 
 }  // namespace mc::report

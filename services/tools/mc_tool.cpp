@@ -297,12 +297,14 @@ int go(int argc, char** argv) {
     int8_t state = -1;
     std::string message;
     mc::mission_status_t last{};
+    int64_t first_utime = -1;  // state time of the first status of this goal
   } ctx;
   lcm.subscribeFunction<mc::mission_status_t, Ctx*>(
       mc::channels::MISSION_STATUS,
       [](const lcm::ReceiveBuffer*, const std::string&, const mc::mission_status_t* st, Ctx* c) {
         if (st->goal_id != c->id) return;
         c->acknowledged = true;
+        if (c->first_utime < 0) c->first_utime = st->utime;
         c->last = *st;
         if (st->state == c->state && st->message == c->message) return;
         c->state = st->state, c->message = st->message;
@@ -331,10 +333,10 @@ int go(int argc, char** argv) {
   while (left() > 0 && ctx.state != S::REACHED && ctx.state != S::FAILED) lcm.handleTimeout(100);
   const mc::mission_status_t& st = ctx.last;
   std::printf(
-      "go: %s after %d segments, %d steps; %.3f m from the goal; first lift %.2f s after the goal; last "
-      "footstep plan %.3f s, last contact plan %.2f s\n",
-      mission_state_name(st.state), st.segment, st.steps_taken, st.distance_to_goal, st.first_lift_latency,
-      st.last_step_plan_time, st.last_contact_plan_time);
+      "go: %s after %d segments, %d steps, %.1f s of state time; %.3f m from the goal; first lift %.2f s after the "
+      "goal; last footstep plan %.3f s, last contact plan %.2f s\n",
+      mission_state_name(st.state), st.segment, st.steps_taken, static_cast<double>(st.utime - ctx.first_utime) * 1e-6,
+      st.distance_to_goal, st.first_lift_latency, st.last_step_plan_time, st.last_contact_plan_time);
   if (ctx.state != S::REACHED && ctx.state != S::FAILED) std::printf("go: no outcome within %.0f s\n", timeout);
   return ctx.state == S::REACHED ? 0 : 1;
 }

@@ -44,6 +44,17 @@ TEST(MapReport, EdgeErrorsCountPointsOnEdgesAndOutsideTheFaceNotWhereTheViewEnde
   EXPECT_NEAR(e[2], 0.005, 1e-9);
   EXPECT_NEAR(e[3], 0.020, 1e-9) << "inside step_2's footprint: its riser is the edge";
   EXPECT_NE(r.summary().find("over 4 boundary points on edges"), std::string::npos) << r.summary();
+  // only the surfaces a footstep plan used
+  EXPECT_TRUE(r.edge_errors(true).empty()) << "no footstep plan yet";
+  footstep_plan_t plan{};
+  plan.status = footstep_plan_t::OK;
+  footstep_t f{};
+  f.surface_id = 4;
+  f.sole_pose.orientation[0] = 1;
+  plan.steps = {f};
+  plan.num_steps = 1;
+  r.on_footstep_plan(plan);
+  EXPECT_EQ(r.edge_errors(true).size(), 4u);
 }
 
 TEST(MapReport, AMapSurfaceOnNoTrueFaceHasNoEdgeError) {
