@@ -12,12 +12,15 @@
 #               the robot has not seen yet. Not yet reliable (issue 16).
 #   --lockstep  the simulator steps once per controller command, as fast as the machine allows
 #               (for a machine too slow for real time; bullet_sim says so on MC_STATUS)
+# With --lockstep, MC_DEMO_SIM_CONFIG and MC_DEMO_CAMERA_CONFIG may name other bullet_sim and
+# camera_sim configs (absolute paths; the e2e benchmark's seeded variations), MC_DEMO_OUT another
+# report directory.
 set -euo pipefail
 ROOT=$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)
 MC="$ROOT/scripts/mc"
 BUILD=${MC_BUILD_DIR:-$ROOT/build}
 LOGS=${MC_LOG_DIR:-$ROOT/logs}
-OUT="$ROOT/out/demo"
+OUT=${MC_DEMO_OUT:-$ROOT/out/demo}
 mkdir -p "$OUT" "$LOGS"
 
 scripted=1 lockstep=0
@@ -32,8 +35,10 @@ if [ "$scripted" = 1 ]; then profile=demo sim_config=bullet_sim.yaml; else profi
 if [ "$lockstep" = 1 ]; then
   STATE=${MC_STATE_DIR:-$ROOT/.mc}
   mkdir -p "$STATE"
-  sed "s|^mode: .*|mode: lockstep|; s|\.\./|$ROOT/config/|g" "$ROOT/config/services/$sim_config" >"$STATE/${profile}_sim_lockstep.yaml"
+  sim_source=${MC_DEMO_SIM_CONFIG:-$ROOT/config/services/$sim_config}
+  sed "s|^mode: .*|mode: lockstep|; s|\.\./|$ROOT/config/|g" "$sim_source" >"$STATE/${profile}_sim_lockstep.yaml"
   sed "s|config/services/$sim_config|$STATE/${profile}_sim_lockstep.yaml|" "$ROOT/config/launch/$profile.yaml" >"$STATE/${profile}_lockstep.yaml"
+  [ -z "${MC_DEMO_CAMERA_CONFIG:-}" ] || sed -i "s|config/services/camera_sim.yaml|$MC_DEMO_CAMERA_CONFIG|" "$STATE/${profile}_lockstep.yaml"
   profile="$STATE/${profile}_lockstep.yaml"
   echo "mc: the demo in lockstep: the simulation steps with the controller, not with the wall clock"
 fi

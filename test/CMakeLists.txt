@@ -53,6 +53,8 @@ add_test(NAME fuzz.services_survive_hostile_messages
          COMMAND bash ${PROJECT_SOURCE_DIR}/scripts/fuzz.sh ${PROJECT_BINARY_DIR} --messages 2000 --port 7797 --seed 11)
 set_tests_properties(fuzz.services_survive_hostile_messages PROPERTIES TIMEOUT 180 RUN_SERIAL TRUE)
 add_test(NAME tools.bench_parser COMMAND python3 ${CMAKE_CURRENT_SOURCE_DIR}/scripts/test_bench_parser.py)
+add_test(NAME tools.e2e_bench COMMAND python3 ${CMAKE_CURRENT_SOURCE_DIR}/scripts/test_e2e_bench.py)
+set_tests_properties(tools.e2e_bench PROPERTIES ENVIRONMENT "MC_ROOT=${PROJECT_SOURCE_DIR}" TIMEOUT 60)
 set_tests_properties(tools.bench_parser PROPERTIES ENVIRONMENT "MC_ROOT=${PROJECT_SOURCE_DIR}" TIMEOUT 60)
 
 # libmc

@@ -113,6 +113,7 @@ int main(int argc, char** argv) {
   double t0 = -1, max_error = 0, final_t = 0;
   int64_t states = 0;
   std::string final_mode, final_message;
+  bool fell = false;  // the controller said FALLEN at some time
   mc::Vec3 final_left = mc::Vec3::Zero(), final_right = mc::Vec3::Zero();
   int plans = 0;
   std::vector<double> peaks;  // per joint: the largest |tau| / limit of the run
@@ -162,6 +163,7 @@ int main(int argc, char** argv) {
           << planned.y() << "," << planned.z() << "\n";
       if (contacts) contacts->on_status(static_cast<double>(m.utime) * 1e-6 - t0, m);
       final_mode = std::to_string(m.mode);
+      fell = fell || m.mode == mc::controller_status_t::FALLEN;
       final_message = m.message;
     } else if (e->channel == mc::channels::SCENE) {
       mc::scene_t m;
@@ -207,11 +209,11 @@ int main(int argc, char** argv) {
   char summary[1536];
   std::snprintf(summary, sizeof(summary),
                 "%.1f s recorded, %d plan(s); largest CoM error %.1f mm; largest torque %.0f %% of its limit (%s); "
-                "final soles: left (%.3f, %.3f, %.3f), right (%.3f, %.3f, %.3f) m; contacts: %s; %s%scontroller: %s",
+                "final soles: left (%.3f, %.3f, %.3f), right (%.3f, %.3f, %.3f) m; contacts: %s; %s%s%scontroller: %s",
                 final_t, plans, 1e3 * max_error, peaks.empty() ? 0.0 : 100 * peaks[worst],
                 peaks.empty() ? "-" : model->joints[worst].name.c_str(), final_left.x(), final_left.y(), final_left.z(),
                 final_right.x(), final_right.y(), final_right.z(), contacts->summary().c_str(), map.summary().c_str(),
-                map.summary().empty() ? "" : "; ", final_message.c_str());
+                map.summary().empty() ? "" : "; ", fell ? "the robot fell; " : "", final_message.c_str());
   html << "<!doctype html><html><head><meta charset=\"utf-8\"><title>mc demo report</title></head><body>\n"
        << "<h1>Stairs climb with the handrail</h1>\n<p>" << summary << "</p>\n";
   if (std::ifstream(out + "/viewer.png").good())  // the demo's screenshot of the viewer at the end

@@ -91,6 +91,9 @@ target_compile_definitions(bench_viewer PRIVATE MC_CONFIG_DIR="${MC_CONFIG_DIR}"
   MC_SOURCE_DIR="${PROJECT_SOURCE_DIR}" MC_VIEWER="$<TARGET_FILE:viewer>" MC_MODEL_PUBLISHER="$<TARGET_FILE:model_publisher>")
 add_dependencies(bench_viewer viewer model_publisher)
 mc_benchmark(lines $<TARGET_FILE:bench_viewer>)
+# Fig. 1 end to end on seeded variations of the building stairs (scripts/lib/e2e_bench.py:
+# $MC_E2E_SEEDS runs, 2 by default for the bench's time budget)
+mc_benchmark(lines python3 ${PROJECT_SOURCE_DIR}/scripts/lib/e2e_bench.py ${PROJECT_SOURCE_DIR})
 get_property(manifest GLOBAL PROPERTY MC_BENCH_MANIFEST)
 list(JOIN manifest "\n" manifest)
 file(GENERATE OUTPUT ${PROJECT_BINARY_DIR}/bench/manifest.txt CONTENT "${manifest}\n")
