@@ -60,6 +60,41 @@ TEST(SequencePlanner, PaperStairsWithTheHandrail) {
   EXPECT_LE(iterations, 800);
 }
 
+// A plan that ends on a contact attaching loads the final set itself, at the last stance and
+// within the planning margins (CoP 5 x 2.5 cm inside the sole, 0.85 of the cone), rather than
+// leaving the controller to spread the load over the full soles: a sole just placed took its
+// share at its edge and slid.
+TEST(SequencePlanner, TheFinalSetIsLoadedWithinThePlanningMargins) {
+  const Model& m = toro();
+  CollisionChecker checker(m, testing::stairs_obstacles(), Configuration::neutral(m));
+  const ContactSequence seq = paper_sequence(1);  // [L1,R1] -> [R1] -> [L2,R1]: it ends on an attach
+  SequencePlanOptions o;
+  o.stance = testing::toro_stance_options();
+  const SequencePlan plan = plan_sequence(m, &checker, seq, testing::crouched_start(m), o);
+  ASSERT_TRUE(plan.ok) << plan.message;
+  validate(m, checker, plan);
+  ASSERT_GE(plan.waypoints.size(), 2u);
+  const PlanWaypoint& end = plan.waypoints.back();
+  const PlanWaypoint& before = plan.waypoints[plan.waypoints.size() - 2];
+  EXPECT_EQ(end.contact_set, static_cast<int>(seq.size()) - 1);
+  EXPECT_NE(before.contact_set, end.contact_set) << "the last stance is still held by the set before";
+  EXPECT_GT(end.time, before.time) << "the load ramp takes time";
+  EXPECT_LT((end.y.com - before.y.com).norm(), 1e-12) << "at the last stance";
+  const ContactSet& set = seq.back();
+  ASSERT_EQ(end.wrenches.size(), set.size());
+  int soles = 0;
+  for (size_t c = 0; c < set.size(); ++c) {
+    if (set[c].type != Contact::Type::kUnilateral) continue;  // a hand on the rail: forces only
+    ++soles;
+    const Eigen::VectorXd& F = end.wrenches[c];
+    ASSERT_GT(F[2], set[c].min_normal_force - 1e-6) << set[c].label << " carries its share";
+    EXPECT_LE(std::fabs(-F[4] / F[2]), 0.1 - o.cop_margin.x() + 1e-6) << set[c].label;
+    EXPECT_LE(std::fabs(F[3] / F[2]), 0.05 - o.cop_margin.y() + 1e-6) << set[c].label;
+    EXPECT_LE(F.head<2>().norm(), o.friction_scale * set[c].friction * F[2] + 1e-6) << set[c].label;
+  }
+  EXPECT_EQ(soles, 2);
+}
+
 // Lift-then-step: the first 0.15 m step of the building stairs goes through the two via stances,
 // the sole swing_clearance above the new tread, first over the old placement, then over the
 // new one (IK tolerance 1e-5 m); every waypoint valid, and the plan accounts for its time.

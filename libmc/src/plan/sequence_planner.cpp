@@ -357,6 +357,26 @@ SequencePlan plan_all_transitions(const Model& model, CollisionChecker* checker,
       plan.waypoints.push_back(w);
     }
   }
+  // ----- the final set loaded at the last stance, its wrenches within the planning margins (a
+  // controller left to load it would spread the load over the full soles and cones: a sole just
+  // placed took its share at the edge of its rectangle and slid)
+  const size_t last_set = sequence.size() - 1;
+  if (!plan.waypoints.empty() && plan.waypoints.back().contact_set != static_cast<int>(last_set)) {
+    PlanWaypoint w = plan.waypoints.back();
+    forward_kinematics(model, data, w.config);
+    com_jacobian(model, data);
+    force.set_contacts(model, data, sequence[last_set]);
+    const auto& fr = force.quasi_static();
+    w.phase = w.contact_set = static_cast<int>(last_set);
+    w.wrenches = fr.wrenches;
+    Eigen::VectorXd p = points.back();
+    p.tail(f_size).setZero();
+    for (size_t c = 0; c < sequence[last_set].size(); ++c)
+      p.segment(7 + model.nq() + ee_offset[sequence[last_set][c].end_effector], sequence[last_set][c].dim()) =
+          fr.wrenches[c];
+    points.push_back(p);
+    plan.waypoints.push_back(w);
+  }
   // ----- timing: minimum jerk in [y, F] within the limits (Sec. VI)
   PathLayout layout;
   layout.euclidean(3).rotation().euclidean(model.nq()).euclidean(f_size);
