@@ -19,6 +19,18 @@ shape_t box(const char* name, double x, double y, double z, double sx, double sy
   return s;
 }
 
+// A report of `scene` and a map of the one surface `s`.
+MapReport report_of(const scene_t& scene, support_surface_t s) {
+  s.num_points = static_cast<int32_t>(s.boundary.size());
+  surface_map_t map{};
+  map.surfaces = {s};
+  map.num_surfaces = 1;
+  MapReport r;
+  r.on_scene(scene);
+  r.on_map(map);
+  return r;
+}
+
 TEST(MapReport, EdgeErrorsCountPointsOnEdgesAndOutsideTheFaceNotWhereTheViewEnded) {
   scene_t scene{};
   // a tread, top face x [0.25, 0.53], y [-0.5, 0.5] at z = 0.15, and the next step on its far half
@@ -29,13 +41,7 @@ TEST(MapReport, EdgeErrorsCountPointsOnEdgesAndOutsideTheFaceNotWhereTheViewEnde
   // 5 mm outside the nose edge x = 0.25; 2 mm inside the y = -0.5 side; 20 mm into step_2's
   // footprint (x > 0.53); and 0.3 m inside the face at y = 0.1, where the image ended
   s.boundary = {{0.245, -0.3, 0.15}, {0.30, -0.498, 0.15}, {0.48, -0.498, 0.15}, {0.55, -0.2, 0.15}, {0.40, 0.1, 0.15}};
-  s.num_points = 5;
-  surface_map_t map{};
-  map.surfaces = {s};
-  map.num_surfaces = 1;
-  MapReport r;
-  r.on_scene(scene);
-  r.on_map(map);
+  MapReport r = report_of(scene, s);
   std::vector<double> e = r.edge_errors();
   std::sort(e.begin(), e.end());
   ASSERT_EQ(e.size(), 4u);
@@ -64,14 +70,7 @@ TEST(MapReport, AMapSurfaceOnNoTrueFaceHasNoEdgeError) {
   support_surface_t s{};
   s.centroid[0] = 2.0, s.centroid[2] = 0.15, s.normal[2] = 1;
   s.boundary = {{1.9, -0.1, 0.15}, {2.1, -0.1, 0.15}, {2.1, 0.1, 0.15}};
-  s.num_points = 3;
-  surface_map_t map{};
-  map.surfaces = {s};
-  map.num_surfaces = 1;
-  MapReport r;
-  r.on_scene(scene);
-  r.on_map(map);
-  EXPECT_TRUE(r.edge_errors().empty());
+  EXPECT_TRUE(report_of(scene, s).edge_errors().empty());
 }
 
 }  // namespace
