@@ -358,8 +358,8 @@ SequencePlan plan_all_transitions(const Model& model, CollisionChecker* checker,
     }
   }
   // ----- the final set loaded at the last stance, its wrenches within the planning margins (a
-  // controller left to load it would spread the load over the full soles and cones: a sole just
-  // placed took its share at the edge of its rectangle and slid)
+  // controller left to load it spreads the load over the full soles and cones: the climbs ended
+  // with the soles' centres of pressure 57 to 80 mm behind their centres, past the 50 mm margin)
   const size_t last_set = sequence.size() - 1;
   if (!plan.waypoints.empty() && plan.waypoints.back().contact_set != static_cast<int>(last_set)) {
     PlanWaypoint w = plan.waypoints.back();
