@@ -54,6 +54,9 @@ add_test(NAME fuzz.services_survive_hostile_messages
 set_tests_properties(fuzz.services_survive_hostile_messages PROPERTIES TIMEOUT 180 RUN_SERIAL TRUE)
 add_test(NAME tools.bench_parser COMMAND python3 ${CMAKE_CURRENT_SOURCE_DIR}/scripts/test_bench_parser.py)
 add_test(NAME tools.e2e_bench COMMAND python3 ${CMAKE_CURRENT_SOURCE_DIR}/scripts/test_e2e_bench.py)
+add_test(NAME tools.replay_check_unanswered COMMAND python3 ${CMAKE_CURRENT_SOURCE_DIR}/scripts/test_replay_check.py)
+set_tests_properties(tools.replay_check_unanswered PROPERTIES
+  ENVIRONMENT "MC_ROOT=${PROJECT_SOURCE_DIR};MC_LCMTYPES_PY=${PROJECT_BINARY_DIR}/lcmtypes/python" TIMEOUT 60)
 set_tests_properties(tools.e2e_bench PROPERTIES ENVIRONMENT "MC_ROOT=${PROJECT_SOURCE_DIR}" TIMEOUT 60)
 set_tests_properties(tools.bench_parser PROPERTIES ENVIRONMENT "MC_ROOT=${PROJECT_SOURCE_DIR}" TIMEOUT 60)
 

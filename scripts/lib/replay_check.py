@@ -16,6 +16,7 @@ another input stream than the service saw.
 """
 import importlib
 import math
+import os
 import sys
 
 import yaml
@@ -47,6 +48,10 @@ def first_difference(a, b, path=""):
 
 def main():
     types_dir, channels_yaml, service, recorded_log, replayed_log = sys.argv[1:6]
+    # the utimes of the inputs the feed went on without an answer to (mc_replay_feed --stalls-out):
+    # the replayed service did not get them (lost on its bus) or ignored them
+    stalls = sys.argv[6] if len(sys.argv) > 6 else ""
+    unanswered_inputs = [int(x) for x in open(stalls).read().split()] if stalls and os.path.exists(stalls) else []
     sys.path.insert(0, types_dir)
     channels = yaml.safe_load(open(channels_yaml))
     own = [n for n, info in channels.items() if info["publishers"] == [service]]
@@ -94,6 +99,12 @@ def main():
         if first_unanswered is not None and utime is not None and utime > first_unanswered:
             print(f"inconclusive: {text}; it follows the input at utime {first_unanswered}, whose answer the "
                   f"recording lacks (lcm-logger dropped it, or the service never received the input live): "
+                  f"{identical} messages identical up to there")
+            return 2
+        fed_unanswered = [u for u in unanswered_inputs if u >= 0 and utime is not None and utime >= u]
+        if fed_unanswered:
+            print(f"inconclusive: {text}; it follows the input at utime {min(fed_unanswered)}, which the replayed "
+                  f"service never answered (the feed went on without it: lost on the replay's bus, or ignored): "
                   f"{identical} messages identical up to there")
             return 2
         print(f"diverged: {text}")

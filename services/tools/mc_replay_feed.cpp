@@ -17,10 +17,12 @@
 #include <lcm/lcm-cpp.hpp>
 
 #include <chrono>
+#include <cstdint>
 #include <cstdio>
 #include <cstring>
 #include <regex>
 #include <string>
+#include <vector>
 
 #include <sys/select.h>
 
@@ -30,15 +32,17 @@
 namespace {
 
 struct Args {
-  std::string log, service, inputs, outputs, out, url;
+  std::string log, service, inputs, outputs, out, url, stalls_out;
   double timeout = 60, ready_timeout = 20, stall = 5;
   int gap_us = 100;
 };
 
 int usage() {
-  std::fprintf(stderr,
-               "usage: mc_replay_feed --log LOG --service NAME --inputs REGEX --outputs REGEX --out OUT\n"
-               "                      [--lcm-url URL] [--timeout S] [--ready-timeout S] [--gap US] [--stall S]\n");
+  std::fprintf(
+      stderr,
+      "usage: mc_replay_feed --log LOG --service NAME --inputs REGEX --outputs REGEX --out OUT\n"
+      "                      [--lcm-url URL] [--timeout S] [--ready-timeout S] [--gap US] [--stall S]\n"
+      "                      [--stalls-out FILE]   (the utime of each input it went on without an answer to)\n");
   return 2;
 }
 
@@ -118,6 +122,10 @@ int main(int argc, char** argv) {
       a.ready_timeout = std::atof(v.c_str());
     else if (k == "--gap")
       a.gap_us = std::atoi(v.c_str());
+    else if (k == "--stall")
+      a.stall = std::atof(v.c_str());
+    else if (k == "--stalls-out")
+      a.stalls_out = v;
     else
       return std::fprintf(stderr, "mc_replay_feed: unknown option %s\n", k.c_str()), usage();
   }
@@ -145,6 +153,8 @@ int main(int argc, char** argv) {
   }
   bool started = false;
   int64_t fed = 0, expected = 0, stalls = 0, deficit = 0;
+  int64_t last_input_utime = -1;  // every message type starts with its utime, after the fingerprint
+  std::vector<int64_t> unanswered;
   auto last_progress = std::chrono::steady_clock::now();
   while (const lcm::LogEvent* e = log.readNextEvent()) {
     if (!started) {
@@ -173,18 +183,33 @@ int main(int argc, char** argv) {
                    static_cast<long long>(fed), e->channel.c_str(), e->timestamp * 1e-6, a.timeout);
       return 3;
     }
-    if (feed.received + deficit < expected) ++stalls, deficit = expected - feed.received;  // not waited for again
+    if (feed.received + deficit < expected) {  // not waited for again
+      ++stalls, deficit = expected - feed.received;
+      unanswered.push_back(last_input_utime);
+    }
     last_progress = std::chrono::steady_clock::now();
     feed.wait([] { return false; }, 1e-6 * a.gap_us);
     feed.log_time = e->timestamp;
     feed.lcm.publish(e->channel, e->data, static_cast<unsigned>(e->datalen));
     ++fed;
+    if (e->datalen >= 16) {
+      const auto* b = static_cast<const uint8_t*>(e->data) + 8;
+      uint64_t u = 0;
+      for (int k = 0; k < 8; ++k) u = (u << 8) | b[k];
+      last_input_utime = static_cast<int64_t>(u);
+    }
   }
   if (!started) {
     std::fprintf(stderr, "mc_replay_feed: the log holds no heartbeat of %s: it was not running\n", a.service.c_str());
     return 3;
   }
   const bool all = feed.wait([&] { return feed.received + deficit >= expected; }, a.timeout);
+  if (!a.stalls_out.empty()) {
+    std::FILE* f = std::fopen(a.stalls_out.c_str(), "w");
+    if (!f) return std::fprintf(stderr, "mc_replay_feed: cannot write %s\n", a.stalls_out.c_str()), 3;
+    for (int64_t u : unanswered) std::fprintf(f, "%lld\n", static_cast<long long>(u));
+    std::fclose(f);
+  }
   feed.wait([] { return false; }, 0.3);  // anything more it publishes counts against it
   std::printf("fed %lld inputs; %s published %lld outputs, the log holds %lld; went on without an answer %lld times\n",
               static_cast<long long>(fed), a.service.c_str(), static_cast<long long>(feed.received),
