@@ -1,6 +1,7 @@
 description: Fig. 1 end to end on the building stairs approached from 1 m - bullet_sim, camera_sim, surface_mapper, step_planner on the perceived surfaces, contact_planner on the perceived terrain (the handrail from SCENE), whole_body_ctrl, and the mission that walks to the goal stance segment by segment.
-# depth images are 0.6 MB each at 30 Hz (20 MB/s): --record keeps everything else
-record_exclude: [CAMERA_DEPTH]
+# depth images are 0.6 MB each at 30 Hz (20 MB/s): --record keeps one a second (mc view shows
+# what the camera saw); a log for `mc replay --check` of surface_mapper needs them all
+record_decimate: {CAMERA_DEPTH: 30}
 services:
   - name: model_publisher
     args: [--config, config/services/model_publisher.yaml]

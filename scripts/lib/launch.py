@@ -6,6 +6,7 @@ A profile:
   description: what this profile runs
   environment: {NAME: value}          # optional, for every service
   record_exclude: [CAMERA_DEPTH]      # optional: channels --record leaves out (of config/channels.yaml)
+  record_decimate: {CAMERA_DEPTH: 30} # optional: --record keeps every Nth message of these
   services:                           # started in this order
     - name: model_publisher           # program name in supervisor, `mc logs NAME`
       command: model_publisher        # an executable of the build tree, or an absolute path
@@ -25,7 +26,7 @@ import sys
 import yaml
 
 SERVICE_KEYS = {"name", "command", "args", "environment", "autorestart"}
-PROFILE_KEYS = {"description", "environment", "record_exclude", "services"}
+PROFILE_KEYS = {"description", "environment", "record_exclude", "record_decimate", "services"}
 
 
 def fail(profile, message):
@@ -95,7 +96,7 @@ def main():
         "[supervisorctl]", f"serverurl=unix://{sock}", "",
     ]
 
-    programs = []
+    programs = []  # (name, command, environment, autorestart, seconds to stop)
     if a.record:
         logfile = os.path.join(a.logs, time.strftime("mc-%Y%m%d-%H%M%S.lcmlog"))
         # lcm-logger under watch: its failure (a full disk) is an ERROR on MC_STATUS (mc status)
@@ -108,12 +109,22 @@ def main():
             if not isinstance(exclude, list) or any(c not in known for c in exclude):
                 fail(a.profile, f"record_exclude must list channels of config/channels.yaml, not {exclude}")
             cmd += ["--channels", "^(" + "|".join(c for c in known if c not in exclude) + ")$"]
+        decimate = prof.get("record_decimate") or {}
+        known = yaml.safe_load(open(os.path.join(a.root, "config", "channels.yaml")))
+        if not isinstance(decimate, dict) or any(
+                c not in known or c in exclude or not isinstance(n, int) or isinstance(n, bool) or n < 2
+                for c, n in decimate.items()):
+            fail(a.profile, "record_decimate must map channels of config/channels.yaml that are recorded to an "
+                 f"integer N >= 2 (every Nth message kept), not {decimate}")
+        for c, n in decimate.items():
+            cmd += ["--decimate", f"{c}={n}"]
         # ahead of the services in the CPU: a logger starved for a second by a lockstep run on 2
         # cores let its LCM queue overflow and the recording lost messages (lowering a nice value
         # needs root)
         if os.geteuid() == 0:
             cmd = ["nice", "-n", "-10"] + cmd
-        programs.append(("lcm_logger", " ".join(shlex.quote(x) for x in cmd + [logfile]), {}, True))
+        # time to merge the decimated channels into the log when it stops (a second per GB here)
+        programs.append(("lcm_logger", " ".join(shlex.quote(x) for x in cmd + [logfile]), {}, True, 60))
     names = set()
     manifest = {}
     for i, s in enumerate(services):
@@ -134,7 +145,7 @@ def main():
         if not isinstance(args, list):
             fail(a.profile, f"{name}: 'args' must be a list")
         cmd = " ".join(shlex.quote(str(x)) for x in [exe, "--name", name] + args)
-        programs.append((name, cmd, s.get("environment") or {}, bool(s.get("autorestart", True))))
+        programs.append((name, cmd, s.get("environment") or {}, bool(s.get("autorestart", True)), 5))
         manifest[name] = {"command": [exe, "--name", name] + [str(x) for x in args],
                           "configs": config_hashes(a.root, args)}
     if a.record:
@@ -144,7 +155,7 @@ def main():
             f.write(f"# the services of the run recorded in {os.path.basename(logfile)}, from {a.profile}\n")
             yaml.safe_dump({"profile": a.profile, "root": a.root, "services": manifest}, f, sort_keys=False)
 
-    for priority, (name, cmd, env, autorestart) in enumerate(programs, start=1):
+    for priority, (name, cmd, env, autorestart, stop_seconds) in enumerate(programs, start=1):
         full_env = dict(common_env)
         full_env.update(env)
         out += [
@@ -153,7 +164,7 @@ def main():
             "autostart=true", f"autorestart={'true' if autorestart else 'false'}",
             "startsecs=1",                # must live 1 s to count as started, else BACKOFF
             "startretries=5",             # back-off: supervisor waits 1 s, 2 s, ... between tries
-            "stopsignal=TERM", "stopwaitsecs=5", "stopasgroup=true", "killasgroup=true",
+            "stopsignal=TERM", f"stopwaitsecs={stop_seconds}", "stopasgroup=true", "killasgroup=true",
             "redirect_stderr=true", f"stdout_logfile={a.state}/logs/{name}.log",
             "stdout_logfile_maxbytes=10MB", "stdout_logfile_backups=2",
             f"environment={env_line(full_env)}", "",

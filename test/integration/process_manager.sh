@@ -63,3 +63,28 @@ if "$MC" up "$TMP/broken.yaml" >"$TMP/up2.txt" 2>&1; then fail "mc up exited 0 w
 grep -q "these services did not start: channel_monitor" "$TMP/up2.txt" || fail "unclear: $(cat "$TMP/up2.txt")"
 "$MC" down >/dev/null
 pass "mc up names the service that did not start and exits non-zero"
+
+# record_decimate: the profile's channel kept one message in N by the recorder, in one log
+cat >"$TMP/decimated.yaml" <<EOF
+description: model_publisher recorded with one ROBOT_MODEL in 2
+record_decimate: {ROBOT_MODEL: 2}
+services:
+  - name: model_publisher
+    args: [--config, config/services/model_publisher.yaml]
+EOF
+rm -f "$MC_LOG_DIR"/*.lcmlog
+"$MC" up "$TMP/decimated.yaml" --record >"$TMP/up3.txt" 2>&1 || fail "mc up with record_decimate: $(cat "$TMP/up3.txt")"
+sleep 3
+"$MC_TOOL" status --timeout 1.5 >"$TMP/status3.txt"
+grep -q -E "^lcm_logger +ok .*recording .*lcmlog: [0-9.]* MB and [0-9]+ of [0-9]+ decimated messages" "$TMP/status3.txt" ||
+  fail "the recording does not decimate: $(cat "$TMP/status3.txt")"
+"$MC" down >/dev/null
+"$MC_TOOL" logdump "$MC_LOG_DIR"/*.lcmlog >"$TMP/dump3.txt"
+grep -q "^ROBOT_MODEL " "$TMP/dump3.txt" || fail "the decimated recording has no ROBOT_MODEL: $(head -3 "$TMP/dump3.txt")"
+grep -q "^MC_STATUS " "$TMP/dump3.txt" || fail "the decimated recording lost the other channels"
+pass "record_decimate: $(grep -o 'recording .*decimated messages' "$TMP/status3.txt")"
+sed -i 's/{ROBOT_MODEL: 2}/{NO_SUCH_CHANNEL: 2}/' "$TMP/decimated.yaml"
+if "$MC" up "$TMP/decimated.yaml" --record >"$TMP/up4.txt" 2>&1; then fail "mc up took an unknown channel to decimate"; fi
+grep -q "record_decimate must map channels of config/channels.yaml" "$TMP/up4.txt" || fail "unclear: $(cat "$TMP/up4.txt")"
+"$MC" down >/dev/null 2>&1 || true
+pass "an unknown channel to decimate is named: $(grep -o 'record_decimate must.*' "$TMP/up4.txt" | cut -c 1-120)"

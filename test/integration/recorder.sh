@@ -37,6 +37,50 @@ PY
 [ "$events" -ge 18 ] || fail "the log holds $events of the 20 images sent"
 pass "recorded $events of 20 images with an OK status"
 
+# Decimated: every 5th depth image kept, every other channel whole, one log in time order.
+"$RECORDER" --lcm-url "$URL" --name rec_dec --decimate CAMERA_DEPTH=5 "$TMP/dec.lcmlog" >"$TMP/dec.out" 2>&1 &
+dec=$!
+PIDS+=($dec)
+wait_for_line "$TMP/dec.out" "running on"
+sleep 0.5
+"$LCM_PEER" send-pipeline "$URL" 1
+"$LCM_PEER" send-depth "$URL" 40 30 >/dev/null
+"$LCM_PEER" send-pipeline "$URL" 2
+line=$(status rec_dec)
+echo "$line" | grep -q " ok .*recording $TMP/dec.lcmlog: [0-9.]* MB and [0-9]* of [0-9]* decimated messages" ||
+  fail "no decimation in the recording's status: $line"
+kill -INT $dec
+wait $dec || fail "mc_recorder exited non-zero on SIGINT: $(cat "$TMP/dec.out")"
+[ ! -e "$TMP/dec.lcmlog.decimated" ] || fail "the decimated side log was left beside the log"
+python3 - "$TMP/dec.lcmlog" "$MC_ROOT/config/channels.yaml" <<'PY' || fail "the decimated log is wrong"
+import struct, sys, yaml
+counts, last, numbers = {}, -1, []
+with open(sys.argv[1], "rb") as f:
+    while True:
+        head = f.read(28)
+        if len(head) < 28:
+            break
+        sync, number, stamp, channel_len, data_len = struct.unpack(">IqqII", head)
+        assert sync == 0xEDA1DA01, "not an LCM log"
+        channel = f.read(channel_len).decode()
+        f.seek(data_len, 1)
+        assert stamp >= last, f"event {number} on {channel} goes back in time"
+        last = stamp
+        numbers.append(number)
+        counts[channel] = counts.get(channel, 0) + 1
+assert numbers == list(range(len(numbers))), "the events are not numbered 0..n-1"
+# 42 images heard (one of each pipeline burst, 40 sent): the 1st, 6th, ... kept
+assert counts.get("CAMERA_DEPTH") in (8, 9), f"{counts.get('CAMERA_DEPTH')} depth images kept of 42, not 9"
+others = [c for c in yaml.safe_load(open(sys.argv[2])) if c != "CAMERA_DEPTH"]
+missing = [c for c in others if counts.get(c, 0) < 2]
+assert not missing, f"channels recorded without decimation lost messages: {missing} ({counts})"
+print(f"{counts['CAMERA_DEPTH']} images of 42, {sum(counts.values())} events in time order")
+PY
+pass "decimated: $line"
+"$RECORDER" --lcm-url "$URL" --decimate CAMERA_DEPTH=1 "$TMP/x.lcmlog" >"$TMP/baddec.out" 2>&1 && fail "--decimate CAMERA_DEPTH=1 was accepted"
+grep -q "decimate needs CHANNEL=N .* N >= 2" "$TMP/baddec.out" || fail "unclear --decimate error: $(cat "$TMP/baddec.out")"
+pass "a bad decimation: $(head -1 "$TMP/baddec.out")"
+
 # Nearly full: the recording stops before the disk is full, an ERROR saying so, room left.
 mnt="$TMP/tiny"
 mkdir -p "$mnt"
