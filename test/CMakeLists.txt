@@ -265,9 +265,10 @@ target_compile_definitions(test_e2e_udp PRIVATE MC_CONFIG_DIR="${MC_CONFIG_DIR}"
   MC_BULLET_SIM="$<TARGET_FILE:bullet_sim>" MC_STEP_PLANNER="$<TARGET_FILE:step_planner>"
   MC_MODEL_PUBLISHER="$<TARGET_FILE:model_publisher>" MC_CONTACT_PLANNER="$<TARGET_FILE:contact_planner>"
   MC_CAMERA_SIM="$<TARGET_FILE:camera_sim>" MC_SURFACE_MAPPER="$<TARGET_FILE:surface_mapper>"
-  MC_WHOLE_BODY_CTRL="$<TARGET_FILE:whole_body_ctrl>" MC_MISSION="$<TARGET_FILE:mission>")
+  MC_WHOLE_BODY_CTRL="$<TARGET_FILE:whole_body_ctrl>" MC_MISSION="$<TARGET_FILE:mission>"
+  MC_BUILD_DIR="${PROJECT_BINARY_DIR}" MC_SCRIPT="${PROJECT_SOURCE_DIR}/scripts/mc")
 add_dependencies(test_e2e_udp bullet_sim step_planner model_publisher contact_planner camera_sim surface_mapper
-  whole_body_ctrl mission)
+  whole_body_ctrl mission mc_replay_feed)
 gtest_discover_tests(test_e2e_udp DISCOVERY_MODE PRE_TEST TEST_PREFIX udp. PROPERTIES TIMEOUT 600 RUN_SERIAL TRUE)
 # The viewer in Debian's headless Chromium, driven by puppeteer-core (services/viewer/web/node_modules).
 find_package(nlohmann_json 3.10 REQUIRED)

@@ -6,6 +6,8 @@
   channels.py CHANNELS_YAML outputs-regex SERVICE  the channels SERVICE alone publishes (replay --check)
   channels.py CHANNELS_YAML shared SERVICE         those it publishes with others (neither fed nor compared)
   channels.py CHANNELS_YAML inputs-regex SERVICE   every channel it does not publish, but MC_STATUS
+  channels.py CHANNELS_YAML answered SERVICE       INPUT=OUTPUT for each output of SERVICE that answers
+                                                   an input it may drop unseen (`answers:`)
 """
 import re
 import sys
@@ -39,6 +41,10 @@ def main():
             print(" ".join(shared))
         else:
             print("^(?!(?:" + "|".join(re.escape(n) for n in own + shared + ["MC_STATUS"]) + ")$).*$")
+    elif query == "answered":
+        for n, info in channels.items():
+            if info["publishers"] == [service] and info.get("answers"):
+                print(f"{info['answers']}={n}")
     else:
         sys.exit(f"unknown query {query}")
 

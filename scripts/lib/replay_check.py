@@ -12,7 +12,8 @@ fields config/channels.yaml lists as wall_clock (a planning time) is identical t
 `identical: N messages` and exits 0, or the first divergence (channel, message index and utime,
 field, both values) and exits 1, or exits 2 (inconclusive) when that divergence follows an input
 the recording lost (lcm-logger drops messages on a loaded machine): the replay was then fed
-another input stream than the service saw.
+another input stream than the service saw. The last line is always
+`summary: K of N recorded messages identical` (K counts up to the first divergence).
 """
 import importlib
 import math
@@ -67,6 +68,10 @@ def main():
     shared = [n for n, info in channels.items() if service in info["publishers"] and n not in own]
     recorded = {n: [] for n in own}
     input_utimes = set()
+    # an output that answers one input channel (`answers:`, surface_mapper's maps the depth
+    # image of their utime) lacks its input when that channel has no message of its utime
+    answered = {n: channels[n]["answers"] for n in own if channels[n].get("answers")}
+    answer_inputs = {c: set() for c in answered.values()}
     started = False
     for channel, _, data in log_events(recorded_log):
         if not started:
@@ -75,6 +80,8 @@ def main():
             recorded[channel].append(data)
         elif channel not in shared and channel != "MC_STATUS" and len(data) >= 16:
             input_utimes.add(int.from_bytes(data[8:16], "big", signed=True))
+            if channel in answer_inputs:
+                answer_inputs[channel].add(int.from_bytes(data[8:16], "big", signed=True))
     if not started:
         sys.exit(f"mc replay --check: {recorded_log} holds no heartbeat of {service}: it was not running")
     replayed = {n: [] for n in own}
@@ -89,7 +96,17 @@ def main():
     # overflowing on a loaded machine), after which its state differs from the replay's
     first_unanswered = None
 
+    total = sum(len(recorded[c]) for c in own)
+
+    def summary():
+        print(f"summary: {identical} of {total} recorded messages identical")
+
     def diverged(text, utime):
+        code = judged(text, utime)
+        summary()
+        return code
+
+    def judged(text, utime):
         # past an input the recording lost, the replay was fed another input stream than the
         # service was: not the service's divergence, and nothing more can be compared exactly
         if first_lost is not None and utime is not None and utime > first_lost:
@@ -127,7 +144,8 @@ def main():
                     unrecorded += 1
             if j >= len(rep) or (keyed and rep[j][0].utime != a.utime):
                 utime = getattr(a, "utime", None)
-                if keyed and utime not in input_utimes:
+                inputs = answer_inputs[answered[channel]] if channel in answered else input_utimes
+                if keyed and utime not in inputs:
                     lost_inputs += 1  # it answered an input lcm-logger dropped
                     first_lost = utime if first_lost is None else min(first_lost, utime)
                     continue
@@ -154,6 +172,7 @@ def main():
     print(f"identical: {identical} messages ({counts})" + (f"; wall-clock fields left out: {left_out}" if left_out else "")
           + (f"; {unrecorded} replayed messages are not in the recording (lcm-logger dropped them)" if unrecorded else "")
           + (f"; {lost_inputs} recorded messages answer inputs the recording lacks" if lost_inputs else ""))
+    summary()
     return 0
 
 

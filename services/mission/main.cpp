@@ -8,7 +8,9 @@
 // (subgoal.hpp: where the way to the goal crosses it); the first steps of that plan to contacts and motion
 // (contact_planner, which plans on the same map); executed by whole_body_ctrl; then the map seen from the new stance
 // and again. Any failure leaves the robot in the stance it holds, with the reason on MISSION_STATUS and MC_STATUS.
-// Waiting for answers is bounded by wall time (planners run in wall time); everything else follows the messages' time.
+// Waiting for answers is bounded by wall time (planners run in wall time); everything else follows the messages' time:
+// the mission steps on EST_ROBOT_STATE (every tick_period of state time) and says its status every status_period of
+// it, so that a replay of its inputs gives the same outputs (scripts/mc replay LOG --only mission --check).
 #include <cmath>
 #include <optional>
 
@@ -43,7 +45,9 @@ mc::rt::ConfigSchema schema() {
   s.add("subgoal_tolerance", 0.15, "[m] of a stance on the way (subgoal.hpp)", 0.001, 10.0);
   s.add("steps_per_segment", int64_t{4}, "footsteps executed before the next look and plan", 1.0, 1000.0);
   s.add("map_settle", 1.0, "[s] of state time the map is given after a stance is reached, before planning", 0.0, 60.0);
-  s.add("map_wait", 30.0, "[s] of wall time to wait for a first SURFACE_MAP before giving up", 0.1, 3600.0);
+  s.add("map_wait", 30.0, "[s] of state time to wait for a first SURFACE_MAP before giving up", 0.1, 3600.0);
+  s.add("tick_period", 0.05, "[s] of state time between two steps of the mission", 0.001, 10.0);
+  s.add("status_period", 0.5, "[s] of state time between two MISSION_STATUS while a goal is pursued", 0.01, 60.0);
   s.add("step_time_limit", 5.0, "[s] footstep search budget of each request (step_planner's wall clock)", 0.01, 600.0);
   s.add("answer_timeout", 180.0, "[s] of wall time a planner may take to answer", 1.0, 3600.0);
   s.add("max_segments", int64_t{20}, "segments at most per goal", 1.0, 1000.0);
@@ -77,7 +81,16 @@ struct Mission {
 
   std::shared_ptr<const mc::Model> model;
   std::string model_hash;
-  const mc::rt::Latest<mc::robot_state_t>* state = nullptr;
+  // the latest EST_ROBOT_STATE, kept by the state handler (the mission steps on it)
+  struct LatestState {
+    mc::robot_state_t s{};
+    bool ok = false;
+    bool has() const { return ok; }
+    const mc::robot_state_t& get() const { return s; }
+  } latest_state;
+  const LatestState* state = &latest_state;
+  int64_t tick_period_us = 50000, status_period_us = 500000, last_tick_utime = -1, last_status_utime = -1;
+  bool status_changed = false;  // a MISSION_STATUS is due at the next step
   const mc::rt::Latest<mc::surface_map_t>* map = nullptr;
 
   // the goal and where its pursuit is
@@ -96,11 +109,32 @@ struct Mission {
   bool executing_seen = false;
   double goal_state_time = -1, settle_until = -1;
   mc::rt::Clock::time_point waiting_since;
+  double waiting_since_state = 0;  // the state time of the last enter()
 
   explicit Mission(Service& s) : svc(s) { status.goal_id = -1, status.first_lift_latency = -1; }
 
   double state_time() const { return state->has() ? static_cast<double>(state->get().utime) * 1e-6 : 0.0; }
   double waited() const { return std::chrono::duration<double>(mc::rt::Clock::now() - waiting_since).count(); }
+  double waited_state() const { return state_time() - waiting_since_state; }
+
+  // A step at the first state of every tick_period of state time, a status at the first of every
+  // status_period and at the step after a change (periods counted from time 0, so that a state
+  // lost on the bus moves at most the step or status of its own period, and a plan or controller
+  // status arriving a state earlier or later, as another receiver may have heard it, changes no
+  // output; a new run, its time going back, starts both again).
+  void on_state(const mc::robot_state_t& s) {
+    if (latest_state.ok && s.utime < latest_state.s.utime) last_tick_utime = last_status_utime = -1;
+    latest_state.s = s, latest_state.ok = true;
+    if (last_tick_utime >= 0 && s.utime / tick_period_us == last_tick_utime / tick_period_us) return;
+    last_tick_utime = s.utime;
+    tick();
+    const bool period = last_status_utime < 0 || s.utime / status_period_us != last_status_utime / status_period_us;
+    if (status_changed || (has_goal && period)) {
+      last_status_utime = s.utime;
+      status_changed = false;
+      publish_status();
+    }
+  }
 
   void on_model(const mc::robot_model_t& m) {
     if (model && m.content_hash == model_hash) return;
@@ -121,18 +155,22 @@ struct Mission {
     status.state = s;
     status.message = message.substr(0, 4096);
     waiting_since = mc::rt::Clock::now();
+    waiting_since_state = state_time();
     const std::string line = "goal " + std::to_string(goal.goal_id) + ": " + message;
     if (s == Status::FAILED)
       svc.report(line);
     else
       svc.set_state(Service::State::kOk, line);
     svc.log().info(line);
-    publish_status();
+    status_changed = true;  // said at the next step
   }
 
   void fail(const std::string& why) { enter(Status::FAILED, why + "; the robot holds its stance"); }
 
   void on_goal(const mc::mission_goal_t& g) {
+    // the same goal again (sent until MISSION_STATUS acknowledges it) while it is pursued
+    if (has_goal && g.goal_id == goal.goal_id && status.state != Status::REACHED && status.state != Status::FAILED)
+      return;
     if (status.state == Status::PLANNING_CONTACTS || status.state == Status::EXECUTING) {
       // a new goal waits for the stance the current segment ends in
       svc.report("goal " + std::to_string(g.goal_id) + " refused: goal " + std::to_string(goal.goal_id) +
@@ -209,7 +247,7 @@ struct Mission {
     if (status.state != Status::PLANNING_STEPS || p.request_id != step_request) return;
     status.last_step_plan_time = p.planning_time;
     if (p.status == mc::footstep_plan_t::NO_MAP) {
-      if (waited() < map_wait) return enter(Status::WAITING_FOR_MAP, "step_planner has no map yet: " + p.message);
+      if (waited_state() < map_wait) return enter(Status::WAITING_FOR_MAP, "step_planner has no map yet: " + p.message);
       return fail("step_planner has no map: " + p.message);
     }
     if (p.status == mc::footstep_plan_t::INVALID_REQUEST) return fail("step_planner refused the request: " + p.message);
@@ -311,20 +349,23 @@ struct Mission {
     switch (status.state) {
       case Status::WAITING_FOR_MAP:
         if (!map->has() || map->get().num_surfaces == 0) {
-          if (waited() > map_wait) fail("no SURFACE_MAP with surfaces within " + std::to_string(map_wait) + " s");
+          if (waited_state() > map_wait) fail("no SURFACE_MAP with surfaces within " + std::to_string(map_wait) + " s");
           return;
         }
         if (settle_until >= 0 && state_time() < settle_until) return;
         if (static_cast<double>(map->get().utime) * 1e-6 < settle_until) return;  // a map from the new stance
         return plan_segment();
-      case Status::PLANNING_STEPS:
-        if (waited() > answer_timeout) fail("no FOOTSTEP_PLAN within " + std::to_string(answer_timeout) + " s");
-        return;
-      case Status::PLANNING_CONTACTS:
-        if (waited() > answer_timeout) fail("no WHOLE_BODY_PLAN within " + std::to_string(answer_timeout) + " s");
-        return;
       default: return;
     }
+  }
+
+  // Planners answer in wall time: their answers are awaited in wall time, with or without states.
+  void watchdog() {
+    if (!has_goal) return;
+    if (status.state == Status::PLANNING_STEPS && waited() > answer_timeout)
+      fail("no FOOTSTEP_PLAN within " + std::to_string(answer_timeout) + " s");
+    else if (status.state == Status::PLANNING_CONTACTS && waited() > answer_timeout)
+      fail("no WHOLE_BODY_PLAN within " + std::to_string(answer_timeout) + " s");
   }
 };
 
@@ -348,7 +389,10 @@ int run(Service& svc) {
   m.right_frame = c.get<std::string>("feet.right_frame");
   svc.subscribe<mc::robot_model_t>(mc::channels::ROBOT_MODEL,
                                    [&](const mc::robot_model_t& x, const mc::rt::Received&) { m.on_model(x); });
-  m.state = &svc.keep_latest<mc::robot_state_t>(mc::channels::EST_ROBOT_STATE);
+  m.tick_period_us = static_cast<int64_t>(c.get<double>("tick_period") * 1e6);
+  m.status_period_us = static_cast<int64_t>(c.get<double>("status_period") * 1e6);
+  svc.subscribe<mc::robot_state_t>(mc::channels::EST_ROBOT_STATE,
+                                   [&](const mc::robot_state_t& x, const mc::rt::Received&) { m.on_state(x); });
   m.map = &svc.keep_latest<mc::surface_map_t>(mc::channels::SURFACE_MAP);
   svc.subscribe<mc::mission_goal_t>(mc::channels::MISSION_GOAL,
                                     [&](const mc::mission_goal_t& g, const mc::rt::Received&) { m.on_goal(g); });
@@ -361,10 +405,7 @@ int run(Service& svc) {
   svc.subscribe<mc::controller_status_t>(
       mc::channels::CONTROLLER_STATUS,
       [&](const mc::controller_status_t& s, const mc::rt::Received&) { m.on_controller(s); });
-  svc.every(0.05, [&] { m.tick(); });
-  svc.every(0.5, [&] {
-    if (m.has_goal) m.publish_status();
-  });
+  svc.every(1.0, [&] { m.watchdog(); });
   svc.set_state(Service::State::kOk, "ready: no goal yet");
   return svc.run();
 }

@@ -94,6 +94,9 @@ mc_benchmark(lines $<TARGET_FILE:bench_viewer>)
 # Fig. 1 end to end on seeded variations of the building stairs (scripts/lib/e2e_bench.py:
 # $MC_E2E_SEEDS runs, 2 by default for the bench's time budget)
 mc_benchmark(lines python3 ${PROJECT_SOURCE_DIR}/scripts/lib/e2e_bench.py ${PROJECT_SOURCE_DIR})
+# mc replay --check of every computing service over the recorded lockstep run of udp.EndToEndUdp
+mc_benchmark(lines env MC_ROOT=${PROJECT_SOURCE_DIR} MC_BUILD_DIR=${PROJECT_BINARY_DIR}
+  bash ${CMAKE_CURRENT_SOURCE_DIR}/replay_check.sh)
 get_property(manifest GLOBAL PROPERTY MC_BENCH_MANIFEST)
 list(JOIN manifest "\n" manifest)
 file(GENERATE OUTPUT ${PROJECT_BINARY_DIR}/bench/manifest.txt CONTENT "${manifest}\n")

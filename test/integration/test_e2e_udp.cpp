@@ -4,13 +4,19 @@
 // 0.5 m ahead that it only knows from its camera: it must end standing on the step, with every
 // footstep on a surface of SURFACE_MAP, without the controller ever holding or falling. A goal
 // on no perceived surface fails with the reason and leaves the robot balanced where it is.
+// lcm-logger records the run; each service, fed the recording's inputs on its clock by
+// `scripts/mc replay LOG --only SERVICE --check`, publishes exactly what it published.
 #include <gtest/gtest.h>
 #include <lcm/lcm-cpp.hpp>
 
 #include <chrono>
+#include <cstdio>
 #include <fstream>
+#include <map>
 #include <memory>
+#include <regex>
 #include <set>
+#include <thread>
 
 #include "capability_config.hpp"
 #include "child_process.hpp"
@@ -72,6 +78,9 @@ shapes:
 struct Pipeline {
   std::string url;
   mc::testing::PipelineClient client;
+  std::string log_path = "/tmp/mc_e2e_" + std::to_string(getpid()) + ".lcmlog";
+  std::unique_ptr<ChildProcess> logger;        // first, so that the log holds every service's first heartbeat
+  std::map<std::string, std::string> configs;  // service -> its config file, for the replay checks
   std::vector<std::unique_ptr<ChildProcess>> processes;
   std::vector<mc::mission_status_t> mission;
   std::vector<mc::footstep_plan_t> footsteps;
@@ -80,9 +89,16 @@ struct Pipeline {
   explicit Pipeline(const std::string& u) : url(u), client(u) {
     const std::string urdf = kConfig + "/robots/toro/toro.urdf";
     const std::string scene = write("scene", kScene);
+    // ahead of the services in the CPU, as mc up --record runs it (a logger starved on 2 cores
+    // loses messages; nice only warns where it may not raise a priority)
+    logger = std::make_unique<ChildProcess>(std::vector<std::string>{
+        "/usr/bin/nice", "-n", "-10", "/usr/bin/lcm-logger", "--quiet", "--lcm-url=" + url, log_path});
+    std::this_thread::sleep_for(std::chrono::milliseconds(300));
     auto start = [&](const char* exe, const std::string& name, const std::string& config) {
-      processes.push_back(std::make_unique<ChildProcess>(
-          std::vector<std::string>{exe, "--lcm-url", url, "--config", write(name, config)}));
+      const std::string path = write(name, config);
+      configs[std::string(exe).substr(std::string(exe).rfind('/') + 1)] = path;
+      processes.push_back(
+          std::make_unique<ChildProcess>(std::vector<std::string>{exe, "--lcm-url", url, "--config", path}));
     };
     start(MC_WHOLE_BODY_CTRL, "ctrl", "follow_plans: true\n");
     start(MC_MODEL_PUBLISHER, "models", "urdf: " + urdf + "\nrate: 5\n");
@@ -94,7 +110,10 @@ struct Pipeline {
               "/robots/toro/capability.yaml\nsurfaces: map\n");
     start(MC_CONTACT_PLANNER, "contacts",
           "task_dir: /tmp\nterrain: map\nfeet: {surface_tolerance: 0.01}\nretries: 2\n"
-          "stance: {singular_joints: [l_knee, r_knee]}\n");
+          "stance: {singular_joints: [l_knee, r_knee]}\n"
+          // a plan's start a second after the planner's latest state: one arriving after its
+          // start would start on arrival, a tick no replay reproduces
+          "start_lead: 1.0\n");
     start(MC_MISSION, "mission", "map_settle: 0.5\nanswer_timeout: 120\n");
     start(MC_BULLET_SIM, "sim", "urdf: " + urdf + "\nscene: " + scene + "\nmode: lockstep\ncommand_timeout: 1.0\n");
     client.lcm.subscribeFunction<mc::mission_status_t, Pipeline*>(
@@ -116,6 +135,17 @@ struct Pipeline {
   }
 
   bool start_loop() { return client.start_loop(0.5); }
+
+  // Hundreds of MB of depth images: removed unless MC_KEEP_LOGS is set
+  ~Pipeline() {
+    if (!std::getenv("MC_KEEP_LOGS")) std::remove(log_path.c_str());
+  }
+
+  // The services stopped, and the recording closed (lcm-logger ends its log on SIGINT).
+  void stop() {
+    for (auto& process : processes) process->stop();
+    logger->stop(SIGINT);
+  }
 
   // Gives the goal until the mission says it has it, then waits for REACHED or FAILED.
   mc::mission_status_t go(int64_t id, double x, double z, double timeout) {
@@ -148,9 +178,40 @@ struct Pipeline {
   }
 };
 
-TEST(EndToEndUdp, SeesTheStepPlansItsFootstepsOnTheMapAndStandsOnIt) {
+struct ReplayCheck {
+  int exit_code = -1;
+  std::string output;
+  int64_t identical = -1;  // "identical: N messages"
+};
+
+// `scripts/mc replay LOG --only SERVICE --check --config CONFIG`
+ReplayCheck replay_check(const std::string& log, const std::string& service, const std::string& config) {
+  const std::string command = "MC_BUILD_DIR=" MC_BUILD_DIR " " MC_SCRIPT " replay " + log + " --only " + service +
+                              " --check --config " + config + " --timeout 120 2>&1";
+  ReplayCheck c;
+  std::FILE* f = popen(command.c_str(), "r");
+  if (!f) return c;
+  char buf[4096];
+  for (size_t n; (n = std::fread(buf, 1, sizeof buf, f)) > 0;) c.output.append(buf, n);
+  const int status = pclose(f);
+  c.exit_code = WIFEXITED(status) ? WEXITSTATUS(status) : -1;
+  std::smatch m;
+  if (std::regex_search(c.output, m, std::regex("identical: ([0-9]+) messages")) ||
+      std::regex_search(c.output, m, std::regex("inconclusive: .*: ([0-9]+) messages identical up to there")))
+    c.identical = std::stoll(m[1]);
+  return c;
+}
+
+TEST(EndToEndUdp, SeesTheStepPlansItsFootstepsOnTheMapStandsOnItAndReplaysIdentically) {
   Pipeline p("udpm://239.255.76.67:7831?ttl=0");
   ASSERT_TRUE(p.start_loop()) << "the loop did not start";
+  // the goal once contact_planner has the model and the scene (a plan asked before is refused)
+  auto planner_ready = [&] {
+    for (const std::string& r : p.client.reports)
+      if (r.rfind("contact_planner: ready", 0) == 0) return true;
+    return false;
+  };
+  ASSERT_TRUE(p.client.wait(planner_ready, 30)) << p.client.all_reports();
   const mc::mission_status_t done = p.go(1, 0.45, 0.05, 400);
   std::string steps;
   for (const auto& f : p.footsteps)
@@ -195,6 +256,26 @@ TEST(EndToEndUdp, SeesTheStepPlansItsFootstepsOnTheMapAndStandsOnIt) {
   EXPECT_LT((left2 - left).norm(), 0.01);
   EXPECT_LT((right2 - right).norm(), 0.01);
   EXPECT_FALSE(p.client.fallen);
+
+  // Each service again, alone, fed the recording's inputs on its clock: what it publishes is
+  // what it published, byte for byte (planning times aside). The least each must have published
+  // for the check to prove something: both footstep plans, a contact plan, the mission's
+  // statuses. (whole_body_ctrl's check is tools.replay_check's, which records again when
+  // lcm-logger lost a state early: at 1 kHz it does on a loaded machine. surface_mapper's replays
+  // agree with each other byte for byte but not yet with a live run: on this course the maps of
+  // the first 58 s of state time are identical, then one differs by 2e-6 in a normal; the
+  // replay benchmark reports the share.)
+  p.stop();
+  const std::vector<std::pair<std::string, int64_t>> services = {
+      {"step_planner", 2}, {"contact_planner", 1}, {"mission", 10}};
+  for (const auto& [service, least] : services) {
+    const ReplayCheck c = replay_check(p.log_path, service, p.configs.at(service));
+    // identical (0), or identical up to an input lcm-logger lost (2, inconclusive) after enough
+    EXPECT_TRUE(c.exit_code == 0 || c.exit_code == 2) << service << ":\n" << c.output;
+    EXPECT_GE(c.identical, least) << service << ":\n" << c.output;
+    std::printf("%s: %s", service.c_str(),
+                c.output.substr(std::min(c.output.size(), c.output.find("identical"))).c_str());
+  }
 }
 
 }  // namespace
