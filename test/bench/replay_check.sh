@@ -39,7 +39,7 @@ for service in surface_mapper step_planner contact_planner mission whole_body_ct
     fi
     [ "$rc" = 0 ] || echo "replay bench: $service at speed $speed: $(grep -E '^(diverged|inconclusive)' "$TMP/check.txt" | cut -c 1-400)" >&2
     echo "$line" | awk -v n="replay_check_${service}_identical$suffix" \
-      '{k = $2; t = $4; printf "BENCH %s %.3f %%\n", n, t > 0 ? 100 * k / t : 0}'
+      '{k = $2; t = $4; printf "BENCH %s %.3f %%\n", n, (t > 0 ? 100 * k / t : 0)}'
     if [ "$service:$speed" = whole_body_ctrl:fast ]; then
       sed -n 's/.*(\([0-9.]*\) log seconds per wall second).*/BENCH replay_check_whole_body_ctrl_speed \1 log_s_per_s/p' \
         "$TMP/check.txt"
