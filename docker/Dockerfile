@@ -10,9 +10,11 @@ RUN apt-get update \
  && DEBIAN_FRONTEND=noninteractive apt-get install -y --no-install-recommends ca-certificates \
  && rm -rf /var/lib/apt/lists/*
 WORKDIR /src
-# The package list first, so that the layer with the packages survives source edits.
+# What `scripts/mc setup` reads first (the Debian package list, the viewer's npm lock), so that
+# the layer with the packages survives source edits.
 COPY scripts/mc scripts/mc
 COPY scripts/deps scripts/deps
+COPY services/viewer/web/package.json services/viewer/web/package-lock.json services/viewer/web/
 RUN MC_SKIP_NET_SETUP=1 scripts/mc setup && rm -rf /var/lib/apt/lists/*
 COPY . /src
 RUN MC_SKIP_NET_SETUP=1 scripts/mc build
