@@ -3,7 +3,7 @@
 # recorded by lcm-logger, depth images included), kept with MC_KEEP_LOGS. Each service is started
 # again with the run's config and fed the log's inputs unpaced (as fast as it answers) and at the
 # log's pace (speed 1); whole_body_ctrl at half of it too. Prints
-#   BENCH replay_check_<service>_identical[_speed_1|_speed_0.5] %   messages identical (up to the
+#   BENCH replay_check_<service>_identical[_speed_1|_speed_0_5] %   messages identical (up to the
 #                                                                     first divergence) of those recorded
 #   BENCH replay_check_whole_body_ctrl_speed log_s_per_s              unpaced: log seconds per wall second
 # and, on stderr, the reason of every figure under 100 %.
@@ -27,7 +27,7 @@ for service in surface_mapper step_planner contact_planner mission whole_body_ct
   [ "$service" = whole_body_ctrl ] && speeds="fast 1 0.5"
   for speed in $speeds; do
     args=() suffix=""
-    [ "$speed" = fast ] || args=(--speed "$speed") suffix="_speed_$speed"
+    [ "$speed" = fast ] || args=(--speed "$speed") suffix="_speed_${speed/./_}"
     "$MC" replay "$log" --only "$service" --check --config "/tmp/mc_e2e_${config[$service]}_$pid.yaml" \
       --timeout 300 "${args[@]}" >"$TMP/check.txt" 2>&1
     rc=$?

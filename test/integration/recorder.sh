@@ -19,21 +19,8 @@ line=$(status rec_ok)
 echo "$line" | grep -q " ok .*recording $TMP/ok-$(date +%Y).lcmlog: [0-9.]* MB" || fail "no OK recording status: $line"
 kill -INT $ok
 wait $ok || fail "mc_recorder exited non-zero on SIGINT: $(cat "$TMP/ok.out")"
-events=$(python3 - "$TMP/ok-$(date +%Y).lcmlog" <<'PY'
-import struct, sys
-n = 0
-with open(sys.argv[1], "rb") as f:
-    while True:
-        head = f.read(28)
-        if len(head) < 28:
-            break
-        sync, _, _, channel_len, data_len = struct.unpack(">IqqII", head)
-        assert sync == 0xEDA1DA01, "not an LCM log"
-        f.seek(channel_len + data_len, 1)
-        n += 1
-print(n)
-PY
-)
+events=$(PYTHONPATH="$(dirname "$0")" python3 -c \
+  "import lcm_log, sys; print(sum(1 for _ in lcm_log.events(sys.argv[1])))" "$TMP/ok-$(date +%Y).lcmlog")
 [ "$events" -ge 18 ] || fail "the log holds $events of the 20 images sent"
 pass "recorded $events of 20 images with an OK status"
 
@@ -52,22 +39,15 @@ echo "$line" | grep -q " ok .*recording $TMP/dec.lcmlog: [0-9.]* MB and [0-9]* o
 kill -INT $dec
 wait $dec || fail "mc_recorder exited non-zero on SIGINT: $(cat "$TMP/dec.out")"
 [ ! -e "$TMP/dec.lcmlog.decimated" ] || fail "the decimated side log was left beside the log"
-python3 - "$TMP/dec.lcmlog" "$MC_ROOT/config/channels.yaml" <<'PY' || fail "the decimated log is wrong"
-import struct, sys, yaml
+PYTHONPATH="$(dirname "$0")" python3 - "$TMP/dec.lcmlog" "$MC_ROOT/config/channels.yaml" <<'PY' ||
+  fail "the decimated log is wrong"
+import lcm_log, sys, yaml
 counts, last, numbers = {}, -1, []
-with open(sys.argv[1], "rb") as f:
-    while True:
-        head = f.read(28)
-        if len(head) < 28:
-            break
-        sync, number, stamp, channel_len, data_len = struct.unpack(">IqqII", head)
-        assert sync == 0xEDA1DA01, "not an LCM log"
-        channel = f.read(channel_len).decode()
-        f.seek(data_len, 1)
-        assert stamp >= last, f"event {number} on {channel} goes back in time"
-        last = stamp
-        numbers.append(number)
-        counts[channel] = counts.get(channel, 0) + 1
+for number, stamp, channel, _ in lcm_log.events(sys.argv[1]):
+    assert stamp >= last, f"event {number} on {channel} goes back in time"
+    last = stamp
+    numbers.append(number)
+    counts[channel] = counts.get(channel, 0) + 1
 assert numbers == list(range(len(numbers))), "the events are not numbered 0..n-1"
 # 42 images heard (one of each pipeline burst, 40 sent): the 1st, 6th, ... kept
 assert counts.get("CAMERA_DEPTH") in (8, 9), f"{counts.get('CAMERA_DEPTH')} depth images kept of 42, not 9"
