@@ -8,4 +8,4 @@ w1: 0.3                   # eq. (2) heading
 w2: 0.5                   # eq. (3) height changes (below w0: a step up must look like progress)
 max_tilt: 0.3             # [rad]
 max_expansions: 20000
-time_limit: 1.0           # [s]
+time_limit: 0             # [s] of wall clock besides the expansions; 0: none (a plan from its inputs alone)

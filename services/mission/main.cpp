@@ -48,7 +48,10 @@ mc::rt::ConfigSchema schema() {
   s.add("map_wait", 30.0, "[s] of state time to wait for a first SURFACE_MAP before giving up", 0.1, 3600.0);
   s.add("tick_period", 0.05, "[s] of state time between two steps of the mission", 0.001, 10.0);
   s.add("status_period", 0.5, "[s] of state time between two MISSION_STATUS while a goal is pursued", 0.01, 60.0);
-  s.add("step_time_limit", 5.0, "[s] footstep search budget of each request (step_planner's wall clock)", 0.01, 600.0);
+  s.add("step_time_limit", 0.0,
+        "[s] wall-clock bound of each footstep request; 0: step_planner's default (its expansions alone, so that the "
+        "footsteps depend on the inputs only)",
+        0.0, 600.0);
   s.add("answer_timeout", 180.0, "[s] of wall time a planner may take to answer", 1.0, 3600.0);
   s.add("max_segments", int64_t{20}, "segments at most per goal", 1.0, 1000.0);
   s.add("contact_retries", int64_t{1}, "contact plans tried again with the next seed, then with fewer steps", 0.0,
@@ -74,7 +77,7 @@ struct Mission {
   Service& svc;
   // config
   double goal_tolerance = 0.12, yaw_tolerance = 0.3, subgoal_tolerance = 0.15, map_settle = 1, map_wait = 30,
-         answer_timeout = 180, step_time_limit = 5;
+         answer_timeout = 180, step_time_limit = 0;
   int steps_per_segment = 4, max_segments = 20, contact_retries = 1;
   mc::SubgoalOptions subgoal_options;
   std::string left_frame, right_frame;

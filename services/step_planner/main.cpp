@@ -39,7 +39,10 @@ mc::rt::ConfigSchema schema() {
   s.add("w2", 0.5, "eq. (3): height changes [1/m]", 0.0);
   s.add("max_tilt", 0.3, "[rad] steepest surface stood on", 0.0, 1.4);
   s.add("max_expansions", int64_t{20000}, "default budget of a request", 1.0, 1e8);
-  s.add("time_limit", 1.0, "[s] default budget of a request", 1e-3, 600.0);
+  s.add("time_limit", 0.0,
+        "[s] of wall clock, a default bound of a request besides max_expansions; 0: none, so that a plan depends on "
+        "its inputs only (lockstep, replay), never on the machine's load",
+        0.0, 600.0);
   return s;
 }
 

@@ -80,8 +80,10 @@ std::string FootstepSearchParams::check() const {
     e << "max_tilt must be in [0, 1.5) rad";
   else if (!(prune_position > 0 && prune_yaw > 0))
     e << "prune_position and prune_yaw must be > 0";
-  else if (max_expansions < 1 || !(time_limit > 0))
-    e << "max_expansions and time_limit must be > 0";
+  else if (max_expansions < 1)
+    e << "max_expansions must be >= 1";
+  else if (!(time_limit >= 0))
+    e << "time_limit must be >= 0 (0: none)";
   else if (children_per_expansion < 0)
     e << "children_per_expansion must be >= 0 (0: all)";
   return e.str();
@@ -176,7 +178,8 @@ FootstepPlan FootstepSearch::plan(const SupportIndex& map, const Pose& start_lef
   while (!open.empty()) {
     if (out.expansions >= budget)
       return finish(FootstepStatus::kNoPath, "no path within " + std::to_string(budget) + " expansions");
-    if ((out.expansions & 63) == 0 && std::chrono::duration<double>(Clock::now() - t0).count() > time_limit)
+    if (time_limit > 0 && (out.expansions & 63) == 0 &&
+        std::chrono::duration<double>(Clock::now() - t0).count() > time_limit)
       return finish(FootstepStatus::kTimeout, "no path within " + std::to_string(time_limit) + " s (" +
                                                   std::to_string(out.expansions) + " expansions)");
     const int best = open.top().node;

@@ -34,8 +34,11 @@ struct FootstepSearchParams {
   // Children made nodes per expansion, the cheapest first; the stance is queued again for the
   // others (partial expansion: the same search, without thousands of nodes per stance). 0: all.
   int children_per_expansion = 32;
-  int max_expansions = 20000;  // default budget of a request
-  double time_limit = 1.0;     // [s] default budget of a request
+  // The default budget of a request. Expansions make the plan a function of its inputs alone
+  // (lockstep, replay); a wall-clock time_limit > 0 also ends the search, so that on a loaded
+  // machine the same request can time out: 0, the default, is none.
+  int max_expansions = 20000;
+  double time_limit = 0;  // [s]
   std::string check() const;
 };
 
@@ -44,7 +47,7 @@ struct FootstepGoal {
   double position_tolerance = 0.05;  // [m]
   double yaw_tolerance = 0.1;        // [rad]
   int max_expansions = 0;            // 0: the planner's default
-  double time_limit = 0;             // [s]; 0: the planner's default
+  double time_limit = 0;             // [s] of wall clock; 0: the planner's default
 };
 
 struct FootPlacement {
