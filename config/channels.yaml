@@ -4,12 +4,15 @@
 #             wall_clock: [fields that depend on wall time (how long planning took), which
 #                          `mc replay --check` leaves out],
 #             answers: INPUT (each message answers the INPUT of its utime, which the service may
-#                      drop unseen while busy: `mc replay --check` feeds only the answered ones)}
+#                      drop unseen while busy: `mc replay --check` feeds only the answered ones),
+#             reads: CHANNEL (an answer also reads CHANNEL's message of its input's utime, the
+#                    robot's state at an image's time: without it a replay reads another)}
 ROBOT_MODEL:          {type: mc.robot_model_t,          publishers: [model_publisher]}
 EST_ROBOT_STATE:      {type: mc.robot_state_t,          publishers: [bullet_sim]}
 ROBOT_COMMAND:        {type: mc.joint_command_t,        publishers: [whole_body_ctrl]}
 CAMERA_DEPTH:         {type: mc.depth_image_t,          publishers: [camera_sim]}
-SURFACE_MAP:          {type: mc.surface_map_t,          publishers: [surface_mapper], answers: CAMERA_DEPTH}
+SURFACE_MAP:          {type: mc.surface_map_t,          publishers: [surface_mapper], answers: CAMERA_DEPTH,
+                       reads: EST_ROBOT_STATE}
 OBSTACLE_MAP:         {type: mc.obstacle_map_t,         publishers: [surface_mapper]}
 FOOTSTEP_REQUEST:     {type: mc.footstep_request_t,     publishers: [operator, mission]}
 FOOTSTEP_PLAN:        {type: mc.footstep_plan_t,        publishers: [step_planner], wall_clock: [planning_time]}

@@ -20,6 +20,7 @@ import argparse
 import hashlib
 import os
 import shlex
+import subprocess
 import time
 import sys
 
@@ -27,6 +28,21 @@ import yaml
 
 SERVICE_KEYS = {"name", "command", "args", "environment", "autorestart"}
 PROFILE_KEYS = {"description", "environment", "record_exclude", "record_decimate", "services"}
+
+
+def logger_priority():
+    """The command prefix that puts the logger ahead of the services in the CPU.
+
+    lcm-logger holds LCM's default of 30 messages per subscription until its thread runs; a lockstep
+    run on 2 cores publishes states in bursts of 34 (one camera frame) and starved the logger
+    beyond that, so the recording lost states the services had (a replay then diverges). With
+    real-time priority (SCHED_FIFO, root) it lost none of 125 806; nice -10 lost about 50."""
+    try:
+        if subprocess.run(["chrt", "-f", "10", "true"], capture_output=True).returncode == 0:
+            return ["chrt", "-f", "10"]
+    except OSError:
+        pass
+    return ["nice", "-n", "-10"] if os.geteuid() == 0 else []
 
 
 def fail(profile, message):
@@ -118,11 +134,7 @@ def main():
                  f"integer N >= 2 (every Nth message kept), not {decimate}")
         for c, n in decimate.items():
             cmd += ["--decimate", f"{c}={n}"]
-        # ahead of the services in the CPU: a logger starved for a second by a lockstep run on 2
-        # cores let its LCM queue overflow and the recording lost messages (lowering a nice value
-        # needs root)
-        if os.geteuid() == 0:
-            cmd = ["nice", "-n", "-10"] + cmd
+        cmd = logger_priority() + cmd
         # time to merge the decimated channels into the log when it stops (a second per GB here)
         programs.append(("lcm_logger", " ".join(shlex.quote(x) for x in cmd + [logfile]), {}, True, 60))
     names = set()

@@ -72,6 +72,10 @@ def main():
     # image of their utime) lacks its input when that channel has no message of its utime
     answered = {n: channels[n]["answers"] for n in own if channels[n].get("answers")}
     answer_inputs = {c: set() for c in answered.values()}
+    # and may read a message of another channel at its input's utime (`reads:`, the robot's state
+    # at an image's time for surface_mapper's self filter): without it the replay read another
+    reads = {n: channels[n]["reads"] for n in answered if channels[n].get("reads")}
+    read_utimes = {c: set() for c in reads.values()}
     started = False
     for channel, _, data in log_events(recorded_log):
         if not started:
@@ -82,6 +86,8 @@ def main():
             input_utimes.add(int.from_bytes(data[8:16], "big", signed=True))
             if channel in answer_inputs:
                 answer_inputs[channel].add(int.from_bytes(data[8:16], "big", signed=True))
+            if channel in read_utimes:
+                read_utimes[channel].add(int.from_bytes(data[8:16], "big", signed=True))
     if not started:
         sys.exit(f"mc replay --check: {recorded_log} holds no heartbeat of {service}: it was not running")
     replayed = {n: [] for n in own}
@@ -97,6 +103,11 @@ def main():
     first_unanswered = None
 
     total = sum(len(recorded[c]) for c in own)
+    # the first recorded answer whose `reads:` message the recording lacks: from it on the replay
+    # answered from another input than the service did
+    partial = [(u, c) for c in reads for u in (int.from_bytes(d[8:16], "big", signed=True) for d in recorded[c])
+               if u not in read_utimes[reads[c]]]
+    first_partial = min(partial) if partial else None
 
     def summary():
         print(f"summary: {identical} of {total} recorded messages identical")
@@ -117,6 +128,12 @@ def main():
             print(f"inconclusive: {text}; it follows the input at utime {first_unanswered}, whose answer the "
                   f"recording lacks (lcm-logger dropped it, or the service never received the input live): "
                   f"{identical} messages identical up to there")
+            return 2
+        if first_partial is not None and utime is not None and utime >= first_partial[0]:
+            u, c = first_partial
+            print(f"inconclusive: {text}; it follows the {c} at utime {u}, whose {reads[c]} of that utime the "
+                  f"recording lacks (lcm-logger dropped it; the replay read another): {identical} messages identical "
+                  f"up to there")
             return 2
         fed_unanswered = [u for u in unanswered_inputs if u >= 0 and utime is not None and utime >= u]
         if fed_unanswered:

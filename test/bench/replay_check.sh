@@ -1,12 +1,14 @@
 # mc replay --check of each computing service over a recorded lockstep run of Fig. 1: the run of
 # udp.EndToEndUdp (eight processes over UDP, the short course of a 0.05 m step; every channel
-# recorded by lcm-logger, depth images included), kept with MC_KEEP_LOGS. Each service is started
-# again with the run's config and fed the log's inputs unpaced (as fast as it answers) and at the
-# log's pace (speed 1); whole_body_ctrl at half of it too. Prints
+# recorded by lcm-logger, depth images included), kept with MC_KEEP_LOGS. The test itself checks
+# step_planner, contact_planner, mission and surface_mapper unpaced (fed as fast as each answers);
+# this script adds whole_body_ctrl unpaced, and the two services whose inputs stream (the 1 kHz
+# controller, the mapper that drops images while busy) at the log's pace (speed 1) and the
+# controller at half of it: the figures a wall-clock dependence would change. Prints
 #   BENCH replay_check_<service>_identical[_speed_1|_speed_0_5] %   messages identical (up to the
 #                                                                     first divergence) of those recorded
 #   BENCH replay_check_whole_body_ctrl_speed log_s_per_s              unpaced: log seconds per wall second
-# and, on stderr, the reason of every figure under 100 %.
+# and, on stderr, the reason of every figure under 100 %. About 9 minutes.
 set -uo pipefail
 : "${MC_ROOT:?}" "${MC_BUILD_DIR:?}"
 export MC_BUILD_DIR MC_REPLAY_PORT=7853
@@ -22,27 +24,31 @@ pid=${pid%.lcmlog}
 trap 'rm -rf "$TMP" "$log" /tmp/mc_e2e_*_"$pid".*' EXIT
 declare -A config=([surface_mapper]=mapper [step_planner]=steps [contact_planner]=contacts [mission]=mission
   [whole_body_ctrl]=ctrl)
-for service in surface_mapper step_planner contact_planner mission whole_body_ctrl; do
-  speeds="fast 1"
-  [ "$service" = whole_body_ctrl ] && speeds="fast 1 0.5"
-  for speed in $speeds; do
-    args=() suffix=""
-    [ "$speed" = fast ] || args=(--speed "$speed") suffix="_speed_${speed/./_}"
-    "$MC" replay "$log" --only "$service" --check --config "/tmp/mc_e2e_${config[$service]}_$pid.yaml" \
-      --timeout 300 "${args[@]}" >"$TMP/check.txt" 2>&1
-    rc=$?
-    line=$(grep '^summary: ' "$TMP/check.txt")
-    if [ -z "$line" ]; then
-      echo "replay bench: $service at speed $speed: no comparison: $(tail -3 "$TMP/check.txt")" >&2
-      echo "BENCH replay_check_${service}_identical$suffix 0 %"
-      continue
-    fi
-    [ "$rc" = 0 ] || echo "replay bench: $service at speed $speed: $(grep -E '^(diverged|inconclusive)' "$TMP/check.txt" | cut -c 1-400)" >&2
-    echo "$line" | awk -v n="replay_check_${service}_identical$suffix" \
-      '{k = $2; t = $4; printf "BENCH %s %.3f %%\n", n, (t > 0 ? 100 * k / t : 0)}'
-    if [ "$service:$speed" = whole_body_ctrl:fast ]; then
-      sed -n 's/.*(\([0-9.]*\) log seconds per wall second).*/BENCH replay_check_whole_body_ctrl_speed \1 log_s_per_s/p' \
-        "$TMP/check.txt"
-    fi
-  done
-done
+# the test's own unpaced checks: "SERVICE: summary: K of N recorded messages identical"
+awk '/^(step_planner|contact_planner|mission|surface_mapper): summary: / {
+       service = $1; sub(":", "", service)
+       printf "BENCH replay_check_%s_identical %.3f %%\n", service, ($5 > 0 ? 100 * $3 / $5 : 0)}' "$TMP/run.txt"
+grep -E '^(step_planner|contact_planner|mission|surface_mapper): (diverged|inconclusive)' "$TMP/run.txt" |
+  cut -c 1-400 >&2
+check() {  # SERVICE SPEED
+  local service=$1 speed=$2 args=() suffix="" rc line
+  [ "$speed" = fast ] || args=(--speed "$speed") suffix="_speed_${speed/./_}"
+  "$MC" replay "$log" --only "$service" --check --config "/tmp/mc_e2e_${config[$service]}_$pid.yaml" \
+    --timeout 300 "${args[@]}" >"$TMP/check.txt" 2>&1
+  rc=$?
+  line=$(grep '^summary: ' "$TMP/check.txt")
+  if [ -z "$line" ]; then
+    echo "replay bench: $service at speed $speed: no comparison: $(tail -3 "$TMP/check.txt")" >&2
+    echo "BENCH replay_check_${service}_identical$suffix 0 %"
+    return
+  fi
+  [ "$rc" = 0 ] || echo "replay bench: $service at speed $speed: $(grep -E '^(diverged|inconclusive)' "$TMP/check.txt" | cut -c 1-400)" >&2
+  echo "$line" | awk -v n="replay_check_${service}_identical$suffix" \
+    '{k = $2; t = $4; printf "BENCH %s %.3f %%\n", n, (t > 0 ? 100 * k / t : 0)}'
+  if [ "$service:$speed" = whole_body_ctrl:fast ]; then
+    sed -n 's/.*(\([0-9.]*\) log seconds per wall second).*/BENCH replay_check_whole_body_ctrl_speed \1 log_s_per_s/p' \
+      "$TMP/check.txt"
+  fi
+}
+for speed in fast 1 0.5; do check whole_body_ctrl "$speed"; done
+check surface_mapper 1

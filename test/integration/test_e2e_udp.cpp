@@ -16,6 +16,7 @@
 #include <memory>
 #include <regex>
 #include <set>
+#include <sstream>
 #include <thread>
 
 #include "capability_config.hpp"
@@ -89,10 +90,7 @@ struct Pipeline {
   explicit Pipeline(const std::string& u) : url(u), client(u) {
     const std::string urdf = kConfig + "/robots/toro/toro.urdf";
     const std::string scene = write("scene", kScene);
-    // ahead of the services in the CPU, as mc up --record runs it (a logger starved on 2 cores
-    // loses messages; nice only warns where it may not raise a priority)
-    logger = std::make_unique<ChildProcess>(std::vector<std::string>{
-        "/usr/bin/nice", "-n", "-10", "/usr/bin/lcm-logger", "--quiet", "--lcm-url=" + url, log_path});
+    logger = std::make_unique<ChildProcess>(mc::testing::lcm_logger_command(url, log_path));
     std::this_thread::sleep_for(std::chrono::milliseconds(300));
     auto start = [&](const char* exe, const std::string& name, const std::string& config) {
       const std::string path = write(name, config);
@@ -187,7 +185,7 @@ struct ReplayCheck {
 // `scripts/mc replay LOG --only SERVICE --check --config CONFIG`
 ReplayCheck replay_check(const std::string& log, const std::string& service, const std::string& config) {
   const std::string command = "MC_BUILD_DIR=" MC_BUILD_DIR " " MC_SCRIPT " replay " + log + " --only " + service +
-                              " --check --config " + config + " --timeout 120 2>&1";
+                              " --check --config " + config + " --timeout 300 2>&1";
   ReplayCheck c;
   std::FILE* f = popen(command.c_str(), "r");
   if (!f) return c;
@@ -260,21 +258,22 @@ TEST(EndToEndUdp, SeesTheStepPlansItsFootstepsOnTheMapStandsOnItAndReplaysIdenti
   // Each service again, alone, fed the recording's inputs on its clock: what it publishes is
   // what it published, byte for byte (planning times aside). The least each must have published
   // for the check to prove something: both footstep plans, a contact plan, the mission's
-  // statuses. (whole_body_ctrl's check is tools.replay_check's, which records again when
-  // lcm-logger lost a state early: at 1 kHz it does on a loaded machine. surface_mapper's replays
-  // agree with each other byte for byte but not yet with a live run: on this course the maps of
-  // the first 58 s of state time are identical, then one differs by 2e-6 in a normal; the
-  // replay benchmark reports the share.)
+  // statuses, the maps of the walk. (whole_body_ctrl's check is tools.replay_check's, which
+  // records again when lcm-logger lost a state early. A map whose image's state the recording
+  // lost is inconclusive from there: the replay's self filter reads another state.)
   p.stop();
   const std::vector<std::pair<std::string, int64_t>> services = {
-      {"step_planner", 2}, {"contact_planner", 1}, {"mission", 10}};
+      {"step_planner", 2}, {"contact_planner", 1}, {"mission", 10}, {"surface_mapper", 50}};
   for (const auto& [service, least] : services) {
     const ReplayCheck c = replay_check(p.log_path, service, p.configs.at(service));
     // identical (0), or identical up to an input lcm-logger lost (2, inconclusive) after enough
     EXPECT_TRUE(c.exit_code == 0 || c.exit_code == 2) << service << ":\n" << c.output;
     EXPECT_GE(c.identical, least) << service << ":\n" << c.output;
-    std::printf("%s: %s", service.c_str(),
-                c.output.substr(std::min(c.output.size(), c.output.find("identical"))).c_str());
+    // the verdict and the summary, for the replay benchmark too (test/bench/replay_check.sh)
+    std::istringstream lines(c.output);
+    for (std::string line; std::getline(lines, line);)
+      for (const char* verdict : {"identical: ", "diverged: ", "inconclusive: ", "summary: "})
+        if (line.rfind(verdict, 0) == 0) std::printf("%s: %s\n", service.c_str(), line.c_str());
   }
 }
 

@@ -148,9 +148,7 @@ std::vector<uint8_t> lockstep_state_at_one_second(const std::string& url, bool r
   const std::string urdf = std::string(MC_CONFIG_DIR) + "/robots/toro/toro.urdf";
   const std::string log = "/tmp/mc_wbc_record_" + std::to_string(getpid()) + ".lcmlog";
   std::unique_ptr<ChildProcess> logger;
-  if (record)
-    logger = std::make_unique<ChildProcess>(
-        std::vector<std::string>{"/usr/bin/lcm-logger", "--lcm-url=" + url, "--quiet", log});
+  if (record) logger = std::make_unique<ChildProcess>(mc::testing::lcm_logger_command(url, log));
   ChildProcess ctrl({MC_WHOLE_BODY_CTRL, "--lcm-url", url, "--config", write("ctrl", "status_period: 0.01\n")});
   ChildProcess models(
       {MC_MODEL_PUBLISHER, "--lcm-url", url, "--config", write("models", "urdf: " + urdf + "\nrate: 5\n")});

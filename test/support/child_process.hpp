@@ -5,7 +5,9 @@
 #include <signal.h>
 #include <spawn.h>
 #include <sys/wait.h>
+#include <unistd.h>
 
+#include <cstdlib>
 #include <string>
 #include <vector>
 
@@ -41,5 +43,20 @@ class ChildProcess {
  private:
   pid_t pid_ = -1;
 };
+
+// lcm-logger recording `url` into `log`, ahead of the services in the CPU as mc up --record runs
+// it (scripts/lib/launch.py: with LCM's 30 queued messages per subscription, a logger starved on
+// 2 cores by a lockstep run loses states). Real-time priority where the machine allows it, else
+// nice -10 (root), else as it is.
+inline std::vector<std::string> lcm_logger_command(const std::string& url, const std::string& log) {
+  static const bool fifo = std::system("chrt -f 10 true >/dev/null 2>&1") == 0;
+  static const bool nice = !fifo && std::system("nice -n -10 true >/dev/null 2>&1") == 0 && geteuid() == 0;
+  std::vector<std::string> cmd;
+  if (fifo) cmd = {"/usr/bin/chrt", "-f", "10"};
+  if (nice) cmd = {"/usr/bin/nice", "-n", "-10"};
+  for (const std::string& a : {std::string("/usr/bin/lcm-logger"), std::string("--quiet"), "--lcm-url=" + url, log})
+    cmd.push_back(a);
+  return cmd;
+}
 
 }  // namespace mc::testing
