@@ -33,6 +33,10 @@ mc::rt::ConfigSchema schema() {
   s.add("grasp_target", std::string("handrail"), "scene shape the hands grasp");
   s.add("max_state_age", 0.005, "[s] older state (by its utime against the previous one) -> DAMPING", 1e-4);
   s.add("max_outage", 0.1, "[s] a longer gap in the state also drops the plan and re-takes the stance", 1e-4);
+  s.add("plan_pause", 0.3,
+        "[s] of state time on time after a late state before a plan it paused goes on (0: a late state does not pause "
+        "the plan)",
+        0.0, 60.0);
   s.add("damping", 5.0, "[N m s/rad] of DAMPING", 0.0);
   s.add("max_com_error", 0.05, "[m] beyond this -> HOLD", 1e-4);
   s.add("max_interaction_error", 0.05, "[m] beyond this -> HOLD", 1e-4);
@@ -239,6 +243,7 @@ int run(Service& svc) {
   sc.foot_rect_min = Eigen::Vector2d(lo[0], lo[1]), sc.foot_rect_max = Eigen::Vector2d(hi[0], hi[1]);
   sc.max_state_age = cfg.get<double>("max_state_age");
   sc.max_outage = cfg.get<double>("max_outage");
+  sc.plan_pause = cfg.get<double>("plan_pause");
   sc.damping = cfg.get<double>("damping");
   sc.max_com_error = cfg.get<double>("max_com_error");
   sc.max_interaction_error = cfg.get<double>("max_interaction_error");

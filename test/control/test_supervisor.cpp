@@ -53,6 +53,12 @@ bool contains(const std::string& s, const std::string& part) {
   return s.find(part) != std::string::npos;
 }
 
+std::string fmt(double seconds) {  // as the supervisor prints plan times
+  char b[32];
+  std::snprintf(b, sizeof b, "%.3f", seconds);
+  return b;
+}
+
 TEST(Supervisor, TakesTheStanceOfTheFirstStateAndBalances) {
   SupervisedLoop s("flat");
   EXPECT_EQ(s.supervisor.mode(), ControlMode::kIdle);
@@ -104,6 +110,56 @@ TEST(Supervisor, HoldsThePlanAfterAnOutage) {
   EXPECT_EQ(s.supervisor.mode(), ControlMode::kHold);
   EXPECT_TRUE(contains(s.changes.back(), "state flows again; plan 7 held at")) << s.changes.back();
   EXPECT_EQ(s.plan_time(), frozen);
+}
+
+// A loaded machine delays states in bursts: a plan is paused at the first late state, the robot
+// balances on the plan's reference of that instant at rest, and the plan goes on plan_pause
+// seconds of state time after the last late state. Here a second of load (a state 18 ms late
+// every 50 ms, as measured on a machine at load 20) while the left foot unloads and lifts for
+// the step: the robot stays up, the plan stands still through the burst, resumes, and puts the
+// foot on the step.
+TEST(Supervisor, PausesThePlanThroughABurstOfLateStatesAndResumesIt) {
+  SupervisedLoop s("stairs_paper");
+  ASSERT_TRUE(s.run(100));
+  const SequencePlan plan = first_step_plan(s.loop);
+  ASSERT_TRUE(plan.ok) << plan.message;
+  ASSERT_EQ(s.supervisor.follow(plan, 7), "");
+  // into the plan, to where the left sole unloads (the plan's first single-support phase)
+  ASSERT_TRUE(s.run(static_cast<int>(0.5 * plan.duration / 0.001)));
+  const double paused_at = s.plan_time();
+  int late = 0;
+  for (double t = 0; t < 1.0; t += 0.05) {
+    s.tick(0.018), ++late;
+    EXPECT_EQ(s.supervisor.mode(), ControlMode::kDamping);
+    ASSERT_TRUE(s.run(32));
+    EXPECT_EQ(s.supervisor.mode(), ControlMode::kFollowing) << s.supervisor.message();
+    EXPECT_EQ(s.plan_time(), paused_at) << "after late state " << late;
+  }
+  bool paused = false, flows = false;
+  for (const std::string& c : s.changes) {
+    paused = paused || contains(c, "damping; plan 7 paused at " + fmt(paused_at) + " s");
+    flows = flows || contains(c, "state flows again; plan 7 paused at " + fmt(paused_at) + " s until");
+  }
+  EXPECT_TRUE(paused && flows) << s.changes.back();
+  // on time again: still paused until plan_pause after the last late state (33 ticks ago), then on
+  const int pause_ticks = static_cast<int>(std::lround(SupervisorConfig{}.plan_pause / 0.001));
+  ASSERT_TRUE(s.run(pause_ticks - 33 - 5));
+  EXPECT_EQ(s.plan_time(), paused_at);
+  ASSERT_TRUE(s.run(10));
+  EXPECT_GT(s.plan_time(), paused_at);
+  EXPECT_TRUE(contains(s.changes.back(), "plan 7 resumed at " + fmt(paused_at) + " s after a late state"))
+      << s.changes.back();
+  const int rest = static_cast<int>((s.supervisor.follower()->reference().duration() - s.plan_time() + 1.0) / 0.001);
+  ASSERT_TRUE(s.run(rest)) << "fell";
+  EXPECT_EQ(s.supervisor.mode(), ControlMode::kFollowing) << s.supervisor.message();
+  EXPECT_TRUE(s.supervisor.follower()->finished());
+  Data d(s.loop.model);
+  forward_kinematics(s.loop.model, d, s.loop.sim.state().config);
+  const Vec3 left = frame_pose(s.loop.model, d, s.loop.model.frame("l_sole")).p;
+  for (const Contact& c : plan.sequence.back())
+    if (c.end_effector == "l_sole") {
+      EXPECT_LT((left - c.pose.p).norm(), 0.03) << left.transpose();
+    }
 }
 
 // Without a plan, a long outage re-takes the stance where the robot is.

@@ -16,11 +16,20 @@ SequencePlan start_from(const Model& model, SequencePlan plan, const Configurati
   return plan;
 }
 
+const PlanReference::Sample& PlanFollower::at_rest(const PlanReference::Sample& moving) {
+  still_ = moving;  // the same shapes tick after tick: no allocation once the first is made
+  still_.reference.com_velocity.setZero();
+  still_.reference.hip_angular_velocity.setZero();
+  for (auto& i : still_.reference.interaction) i.velocity.setZero();
+  return still_;
+}
+
 const PlanReference::Sample& PlanFollower::tick(double dt, std::vector<GraspEvent>& events) {
   events.clear();
-  if (started_ && !holding_) time_ = std::min(time_ + dt, reference_.duration());
+  const bool frozen = holding_ || paused_;
+  if (started_ && !frozen) time_ = std::min(time_ + dt, reference_.duration());
   started_ = true;
-  const PlanReference::Sample& s = reference_.sample(time_);
+  const PlanReference::Sample& s = frozen ? at_rest(reference_.sample(time_)) : reference_.sample(time_);
   // labels by pointer into the plan's own contacts: no string is copied on a plain tick
   now_.clear();
   auto held = [](const std::vector<const std::string*>& labels, const std::string& label) {

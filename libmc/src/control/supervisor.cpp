@@ -192,10 +192,16 @@ const ControlTick& Supervisor::tick(double time, const Configuration& config, co
     std::string what;
     if (gap > config_.max_outage && follower_) {  // the contacts of this instant, frozen
       follower_->hold(true);
+      follower_->pause(false);
       what = "; plan " + std::to_string(plan_id_) + " held";
     } else if (gap > config_.max_outage) {  // the robot may have moved: re-take the stance
       has_stance_ = false;
       what = "; the stance will be taken again";
+    } else if (follower_ && !follower_->holding() && !follower_->finished() && config_.plan_pause > 0) {
+      if (!follower_->paused())
+        what = "; plan " + std::to_string(plan_id_) + " paused at " + fmt("%.3f", follower_->time()) + " s";
+      follower_->pause(true);
+      resume_time_ = time + config_.plan_pause;  // a later late state extends the pause
     }
     set_mode(ControlMode::kDamping, "state " + fmt("%.1f", gap * 1e3) + " ms after the previous one (at most " +
                                         fmt("%.1f", config_.max_state_age * 1e3) + "): damping" + what);
@@ -208,10 +214,18 @@ const ControlTick& Supervisor::tick(double time, const Configuration& config, co
                                           std::to_string(config_.feet.size()) + " feet");
   } else if (mode_ == ControlMode::kDamping) {
     const bool held = follower_ && follower_->holding();
+    const bool paused = follower_ && follower_->paused();
     set_mode(follower_ ? (held ? ControlMode::kHold : ControlMode::kFollowing) : ControlMode::kBalancing,
              "state flows again" +
-                 (held ? "; plan " + std::to_string(plan_id_) + " held at " + fmt("%.3f", follower_->time()) + " s"
-                       : std::string()));
+                 (held     ? "; plan " + std::to_string(plan_id_) + " held at " + fmt("%.3f", follower_->time()) + " s"
+                  : paused ? "; plan " + std::to_string(plan_id_) + " paused at " + fmt("%.3f", follower_->time()) +
+                                 " s until " + fmt("%.3f", resume_time_) + " s of state time"
+                           : std::string()));
+  }
+  if (follower_ && follower_->paused() && time >= resume_time_) {
+    follower_->pause(false);
+    set_mode(ControlMode::kFollowing, "plan " + std::to_string(plan_id_) + " resumed at " +
+                                          fmt("%.3f", follower_->time()) + " s after a late state");
   }
   tick_.reference = &stance_;
   if (follower_) {

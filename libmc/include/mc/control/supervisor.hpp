@@ -11,9 +11,13 @@
 //              height over the soles when the stance was taken: joint damping only, plans
 //              refused, until the state's clock goes back (a reset) and the stance is taken again
 //   DAMPING    a state arrived more than max_state_age after the previous one: joint damping
-//              only, for that tick. After a gap beyond max_outage a plan is held (HOLD), and
-//              without one the stance is taken again where the robot is. State time going
-//              backwards (a simulator reset) drops the plan and takes the stance again.
+//              only, for that tick. A plan being followed is paused: the robot balances on the
+//              plan's reference of that instant, at rest, until plan_pause seconds of state time
+//              have passed without another late state, and the plan goes on from there
+//              (FOLLOWING throughout, the pause and the resumption reported). After a gap
+//              beyond max_outage a plan is held (HOLD), and without one the stance is taken
+//              again where the robot is. State time going backwards (a simulator reset) drops
+//              the plan and takes the stance again.
 // No LCM here: the service feeds it states and plans and publishes what it returns.
 #pragma once
 
@@ -35,14 +39,17 @@ struct SupervisorConfig {
   Eigen::Vector2d foot_rect_min{-0.09, -0.045}, foot_rect_max{0.09, 0.045};  // eq. (9) [m]
   double max_state_age = 0.005;                                              // [s]
   double max_outage = 0.1;                                                   // [s]
-  double damping = 5.0;                                                      // [N m s/rad]
-  double max_com_error = 0.05;                                               // [m]
-  double max_interaction_error = 0.05;                                       // [m]
-  double max_qp_residual = 5.0;                                              // [N]
-  double max_plan_start_error = 0.03;  // [m] CoM of the plan's first waypoint to the robot's
-  double plan_blend_time = 2.0;        // [s] see start_from()
-  double max_tilt = 1.0;               // [rad] of the base's z axis from the vertical: fallen
-  double min_com_height_ratio = 0.5;   // CoM over the lowest sole below this share of the stance's: fallen
+  // [s] of state time on time after a late state before a paused plan goes on (a loaded
+  // machine delays states in bursts; the robot settles on the paused reference meanwhile)
+  double plan_pause = 0.3;
+  double damping = 5.0;                 // [N m s/rad]
+  double max_com_error = 0.05;          // [m]
+  double max_interaction_error = 0.05;  // [m]
+  double max_qp_residual = 5.0;         // [N]
+  double max_plan_start_error = 0.03;   // [m] CoM of the plan's first waypoint to the robot's
+  double plan_blend_time = 2.0;         // [s] see start_from()
+  double max_tilt = 1.0;                // [rad] of the base's z axis from the vertical: fallen
+  double min_com_height_ratio = 0.5;    // CoM over the lowest sole below this share of the stance's: fallen
 };
 
 // What one tick commands.
@@ -101,6 +108,7 @@ class Supervisor {
   double stance_com_height_ = 0;  // [m] CoM over the lowest sole when the stance was taken
   bool has_time_ = false;
   double last_time_ = 0;
+  double resume_time_ = 0;  // [s] state time at which a paused plan goes on
   Configuration current_;
   ControlMode mode_ = ControlMode::kIdle;
   std::string message_ = "waiting for the first state";
