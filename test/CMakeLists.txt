@@ -200,6 +200,17 @@ gtest_discover_tests(test_whole_body_ctrl_udp DISCOVERY_MODE PRE_TEST TEST_PREFI
 gtest_discover_tests(test_whole_body_ctrl_udp DISCOVERY_MODE PRE_TEST TEST_PREFIX udp. TEST_FILTER "*Loaded*"
   PROPERTIES TIMEOUT 300 RUN_SERIAL TRUE)
 
+# A plan followed in real time with the machine loaded: paused on late states, resumed.
+add_executable(test_plan_under_load_udp integration/test_plan_under_load_udp.cpp)
+target_link_libraries(test_plan_under_load_udp PRIVATE mc_convert mc_sim GTest::gtest_main)
+target_include_directories(test_plan_under_load_udp PRIVATE support)
+target_compile_definitions(test_plan_under_load_udp PRIVATE MC_CONFIG_DIR="${MC_CONFIG_DIR}"
+  MC_WHOLE_BODY_CTRL="$<TARGET_FILE:whole_body_ctrl>" MC_MODEL_PUBLISHER="$<TARGET_FILE:model_publisher>"
+  MC_BULLET_SIM="$<TARGET_FILE:bullet_sim>")
+add_dependencies(test_plan_under_load_udp whole_body_ctrl model_publisher bullet_sim)
+gtest_discover_tests(test_plan_under_load_udp DISCOVERY_MODE PRE_TEST TEST_PREFIX udp.
+  PROPERTIES TIMEOUT 300 RUN_SERIAL TRUE)
+
 add_executable(test_stairs_climb_udp integration/test_stairs_climb_udp.cpp)
 target_link_libraries(test_stairs_climb_udp PRIVATE mc_convert GTest::gtest_main)
 target_include_directories(test_stairs_climb_udp PRIVATE support)
