@@ -114,9 +114,9 @@ TEST(Supervisor, HoldsThePlanAfterAnOutage) {
 
 // A loaded machine delays states in bursts: a plan is paused at the first late state, the robot
 // balances on the plan's reference of that instant at rest, and the plan goes on plan_pause
-// seconds of state time after the last late state. Here a second of load (a state 18 ms late
-// every 50 ms, as measured on a machine at load 20) while the left foot unloads and lifts for
-// the step: the robot stays up, the plan stands still through the burst, resumes, and puts the
+// seconds of state time after the last late state. Here a second of load (a state 18 ms late,
+// the gap the real-time demo reported at load 20 before it fell, every 50 ms) while the left foot
+// unloads and lifts for the step: the robot stays up, the plan stands still through the burst, resumes, and puts the
 // foot on the step.
 TEST(Supervisor, PausesThePlanThroughABurstOfLateStatesAndResumesIt) {
   SupervisedLoop s("stairs_paper");

@@ -8,11 +8,10 @@
 #include <gtest/gtest.h>
 #include <lcm/lcm-cpp.hpp>
 
-#include <atomic>
 #include <cmath>
 #include <fstream>
-#include <thread>
 
+#include "busy_threads.hpp"
 #include "child_process.hpp"
 #include "mc/convert/plan.hpp"
 #include "mc/convert/robot_state.hpp"
@@ -32,23 +31,6 @@ std::string write(const std::string& name, const std::string& text) {
   return path;
 }
 
-// Busy threads for as long as they live.
-struct Hogs {
-  std::atomic<bool> stop{false};
-  std::vector<std::thread> threads;
-  explicit Hogs(int n) {
-    for (int k = 0; k < n; ++k)
-      threads.emplace_back([this] {
-        volatile uint64_t x = 0;
-        while (!stop.load(std::memory_order_relaxed)) x = x + 1;
-      });
-  }
-  ~Hogs() {
-    stop = true;
-    for (auto& t : threads) t.join();
-  }
-};
-
 int count(const std::vector<std::string>& reports, const std::string& part) {
   int n = 0;
   for (const auto& r : reports) n += r.find(part) != std::string::npos;
@@ -67,7 +49,7 @@ TEST(PlanUnderLoadUdp, TheFirstStepInRealTimeWithSixBusyThreads) {
   ASSERT_TRUE(client.start_loop(2.0)) << "the loop did not start";
   ASSERT_EQ(client.status.mode, mc::controller_status_t::BALANCING) << client.status.message;
 
-  Hogs hogs(6);
+  mc::testing::BusyThreads hogs(6);
   // the left foot onto the first step, planned from where the robot stands now
   const mc::Model model = mc::load_urdf_file(urdf);
   const mc::convert::RobotState s = mc::convert::to_state(model, client.state);
@@ -96,7 +78,7 @@ TEST(PlanUnderLoadUdp, TheFirstStepInRealTimeWithSixBusyThreads) {
   const bool done = client.wait(
       [&] { return client.status.message.find("done") != std::string::npos || client.held || client.fallen; },
       plan.duration + 60);
-  hogs.stop = true;
+  hogs.stop();
   EXPECT_TRUE(done) << client.status.message << "\n" << client.all_reports();
   EXPECT_FALSE(client.fallen) << client.all_reports();
   EXPECT_FALSE(client.held) << client.all_reports();

@@ -4,14 +4,13 @@
 #include <gtest/gtest.h>
 #include <lcm/lcm-cpp.hpp>
 
-#include <atomic>
 #include <chrono>
 #include <fstream>
 #include <functional>
 #include <memory>
-#include <thread>
 #include <vector>
 
+#include "busy_threads.hpp"
 #include "child_process.hpp"
 #include "mc/channels.hpp"
 #include "mc/controller_status_t.hpp"
@@ -202,16 +201,8 @@ TEST(WholeBodyCtrlUdp, BalancesInRealTimeOnTheStairsSceneAndRecoversFromAPush) {
 // ... and with the machine loaded: six busy threads of this process, at the services' priority,
 // on two cores (a load of eight and more). Run alone (RUN_SERIAL): the load is the point.
 TEST(WholeBodyCtrlUdpLoaded, BalancesInRealTimeWithSixBusyThreadsAndRecoversFromAPush) {
-  std::atomic<bool> stop{false};
-  std::vector<std::thread> hogs;
-  for (int k = 0; k < 6; ++k)
-    hogs.emplace_back([&] {
-      volatile uint64_t x = 0;
-      while (!stop.load(std::memory_order_relaxed)) x = x + 1;
-    });
+  mc::testing::BusyThreads hogs(6);
   balance_and_push("udpm://239.255.76.67:7786?ttl=0", "stairs_paper", "realtime");
-  stop = true;
-  for (auto& t : hogs) t.join();
 }
 
 // bullet_sim publishing its state at 100 Hz: every state comes 10 ms after the previous one,
