@@ -69,7 +69,7 @@ add_library(mc_perception src/perception/camera.cpp src/perception/depth_rendere
   src/perception/region_growing.cpp src/perception/surface_boundary.cpp src/perception/surface_segmenter.cpp
   src/perception/segmentation_metrics.cpp src/perception/surface_map.cpp
   src/perception/map_alignment.cpp src/perception/obstacle_grid.cpp
-  src/perception/depth_calibration.cpp src/perception/self_filter.cpp)
+  src/perception/depth_calibration.cpp src/perception/self_filter.cpp src/perception/body_free_space.cpp)
 target_include_directories(mc_perception PUBLIC include)
 target_include_directories(mc_perception SYSTEM PRIVATE ${OPENCV_INCLUDE_DIR})
 target_link_libraries(mc_perception PUBLIC mc_model PRIVATE ${OPENCV_IMGPROC_LIBRARY} ${OPENCV_CORE_LIBRARY})

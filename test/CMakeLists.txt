@@ -231,7 +231,7 @@ target_include_directories(mc_pcl_plane_baseline PUBLIC support)
 target_link_libraries(mc_pcl_plane_baseline PUBLIC mc_perception Eigen3::Eigen PRIVATE pcl_common pcl_features pcl_segmentation)
 add_executable(test_perception perception/test_depth_rendering.cpp perception/test_segmentation_stages.cpp
   perception/test_perception_scenes.cpp perception/test_surface_map.cpp perception/test_obstacle_grid.cpp
-  perception/test_self_filter.cpp)
+  perception/test_self_filter.cpp perception/test_body_free_space.cpp)
 target_link_libraries(test_perception PRIVATE mc_perception_scene GTest::gtest_main)
 target_compile_definitions(test_perception PRIVATE MC_CONFIG_DIR="${MC_CONFIG_DIR}")
 gtest_discover_tests(test_perception DISCOVERY_MODE PRE_TEST)

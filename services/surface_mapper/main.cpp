@@ -17,6 +17,7 @@
 #include "mc/convert/robot_state.hpp"
 #include "mc/model/kinematics.hpp"
 #include "mc/model/urdf_loader.hpp"
+#include "mc/perception/body_free_space.hpp"
 #include "mc/perception/robot_primitives.hpp"
 #include "mc/perception/self_filter.hpp"
 #include "mc/perception/surface_segmenter.hpp"
@@ -65,6 +66,11 @@ mc::rt::ConfigSchema schema() {
   s.add("obstacles.size", std::vector<double>{6.0, 6.0, 2.5}, "[m] of the grid, centred on the first camera");
   s.add("obstacles.z_min", -0.25, "[m] world height of the grid's floor");
   s.add("obstacles.self_padding", 0.03, "[m] inflation of the robot's links for the self filter", 0.0);
+  s.add("body_clip.below", 0.02,
+        "[m] a surface cannot reach over a part of the robot whose lowest point is this far under its plane "
+        "(body_free_space.hpp)",
+        0.0, 1.0);
+  s.add("body_clip.margin", 0.005, "[m] kept between such a surface's boundary and the body's footprint", 0.0, 0.2);
   return s;
 }
 
@@ -85,7 +91,7 @@ class Mapper {
  public:
   Mapper(mc::SegmentationParams seg, mc::SurfaceMapParams map, mc::ObstacleGridParams grid, bool obstacles,
          int obstacles_every, int publish_every, mc::DepthMultipliers multipliers, double max_speed,
-         double max_turn_rate, mc::SelfFilterParams self, double self_padding)
+         double max_turn_rate, mc::SelfFilterParams self, double self_padding, mc::BodyClipParams body_clip)
       : segmenter_(seg),
         self_(self),
         self_padding_(self_padding),
@@ -96,7 +102,8 @@ class Mapper {
         publish_every_(publish_every),
         multipliers_(std::move(multipliers)),
         max_speed_(max_speed),
-        max_turn_rate_(max_turn_rate) {}
+        max_turn_rate_(max_turn_rate),
+        body_clip_(body_clip) {}
 
   // One frame; throws nothing: problems come back in Output::problem.
   Output process(const Job& job) {
@@ -158,7 +165,8 @@ class Mapper {
     }
     const mc::MapUpdate up = map_.update(surfaces_, world_T_camera, m.utime);
     last_update_ = up;
-    const std::vector<mc::MapSurface> world = map_.world_surfaces();
+    std::vector<mc::MapSurface> world = map_.world_surfaces();
+    clip_to_body(job, world);
     out.surfaces = mc::convert::to_msg(world, m.utime);
     ++frames_;
     // The obstacles where the map is: the camera pose after the alignment.
@@ -182,11 +190,23 @@ class Mapper {
         throw std::invalid_argument(err);
       mc::Data data(*job.model);
       mc::forward_kinematics(*job.model, data, mc::convert::to_state(*job.model, *job.state).config);
+      self_shapes_.clear();  // robot_primitives appends: this frame's shapes only
       mc::robot_primitives(*job.model, data, 0, self_padding_, self_shapes_);
       self_pixels_ = self_.apply(cam, world_T_camera, self_shapes_, depth_unit, depth_.data());
     } catch (const std::exception& e) {
       out.problem = std::string("self filter off for this frame: ") + e.what();
     }
+  }
+
+  // The robot's body at the image's state is free space: no surface reaches over it
+  // (body_free_space.hpp). The fused map keeps its boundaries; what is published is clipped.
+  void clip_to_body(const Job& job, std::vector<mc::MapSurface>& world) {
+    if (!job.model || !job.state || !mc::convert::check_joints(*job.model, *job.state).empty()) return;
+    mc::Data data(*job.model);
+    mc::forward_kinematics(*job.model, data, mc::convert::to_state(*job.model, *job.state).config);
+    body_.clear();
+    mc::robot_primitives(*job.model, data, 0, 0.0, body_);
+    mc::clip_surfaces_to_body(world, body_, body_clip_);
   }
 
   void insert_obstacles(const Job& job, const mc::Pose& world_T_camera, const std::vector<mc::MapSurface>& world,
@@ -240,6 +260,8 @@ class Mapper {
   int64_t last_utime_ = 0;
   bool told_multipliers_ = false, told_no_state_ = false;
   double max_speed_, max_turn_rate_;  // [m/s], [rad/s] of the camera; faster is a jump
+  mc::BodyClipParams body_clip_;
+  std::vector<mc::RenderPrimitive> body_;  // the robot's links at the image's state, unpadded
 };
 
 // The worker thread and its two hand-overs.
@@ -384,7 +406,8 @@ int main(int argc, char** argv) {
                       static_cast<int>(c.get<int64_t>("obstacles.every")),
                       static_cast<int>(c.get<int64_t>("obstacles.publish_every")), std::move(multipliers),
                       c.get<double>("max_camera_speed"), c.get<double>("max_camera_turn_rate"), self_params,
-                      c.get<double>("self_filter.padding"));
+                      c.get<double>("self_filter.padding"),
+                      mc::BodyClipParams{c.get<double>("body_clip.below"), c.get<double>("body_clip.margin")});
         Worker worker(mapper, queue == "all", static_cast<size_t>(c.get<int64_t>("max_queue")));
 
         std::shared_ptr<const mc::Model> model;

@@ -9,7 +9,8 @@
 
 namespace mc {
 
-// One primitive per collision shape; its id is first_id + the shape's index in Model::collisions.
+// One primitive per collision shape, appended to `out` (a scene's primitives may come first);
+// its id is first_id + the shape's index in Model::collisions.
 // `padding` [m] inflates every shape (a self filter wants a margin).
 void robot_primitives(const Model& model, const Data& data, int first_id, double padding,
                       std::vector<RenderPrimitive>& out);

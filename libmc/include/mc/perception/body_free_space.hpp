@@ -1,0 +1,28 @@
+// The robot's own body is free space (Sec. II): a support surface is the top of a solid (the
+// planners' obstacles are the prisms below the surfaces), so no part of a surface can lie over
+// a part of the robot that is below the surface's plane. Fused boundaries grow outwards at a
+// tread's edges (the farthest point of each bin keeps the noisiest frame's), and a tread's
+// nosing then reaches over the toe that stands in front of its riser: the robot, standing
+// there, would be inside a solid.
+#pragma once
+
+#include <vector>
+
+#include "mc/perception/depth_renderer.hpp"
+#include "mc/perception/surface_map.hpp"
+
+namespace mc {
+
+struct BodyClipParams {
+  double below = 0.02;    // [m] a body part counts when its lowest point is this far under the plane
+  double margin = 0.005;  // [m] kept between a clipped boundary and the body's footprint
+};
+
+// Moves every boundary point of a surface that lies over the footprint of a body primitive
+// below its plane (the primitive's world bounding box in x, y, grown by the margin) out to the
+// nearest side of that footprint, on the surface's plane, and updates its area. Returns the
+// number of points moved.
+int clip_surfaces_to_body(std::vector<MapSurface>& surfaces, const std::vector<RenderPrimitive>& body,
+                          const BodyClipParams& params = {});
+
+}  // namespace mc
