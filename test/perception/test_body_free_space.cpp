@@ -1,7 +1,7 @@
 // The robot's body as free space (body_free_space.hpp): a perceived tread whose fused nosing
 // reaches 25 mm over the toe standing in front of its riser (the building stairs' tread 2 as the
-// e2e run mapped it: x from 0.505, the riser at 0.53) is cut back to the toe, and neither the
-// tread the foot stands on nor a surface above the robot's body changes.
+// e2e run mapped it: x from 0.505, the riser at 0.53) is cut back to the toe along its whole
+// front edge, and neither the tread the foot stands on nor a surface above the body changes.
 #include <gtest/gtest.h>
 
 #include "mc/perception/body_free_space.hpp"
@@ -52,16 +52,19 @@ TEST(BodyFreeSpace, ATreadReachingOverTheToeIsCutBackToIt) {
   // tread 1 carries the foot: unchanged
   for (size_t i = 0; i < before[0].boundary.size(); ++i) EXPECT_EQ(map[0].boundary[i], before[0].boundary[i]);
   EXPECT_DOUBLE_EQ(map[0].area, before[0].area);
-  // tread 2 over the foot's width: no nearer than the toe and the margin; elsewhere as it was
+  // tread 2 ends at the toe and the margin along its whole front edge (the planners' box under
+  // it is a rectangle), its other edges as they were
   const double toe = 0.41 + 0.11;
-  EXPECT_NEAR(min_x_over(map[1], 0.045 - params.margin + 1e-9, 0.145 + params.margin - 1e-9), toe + params.margin,
-              1e-12);
-  EXPECT_DOUBLE_EQ(min_x_over(map[1], -0.5, 0.0), 0.505);
-  for (const Vec3& p : map[1].boundary) EXPECT_DOUBLE_EQ(p.z(), 0.30);
-  // the area lost is the notch over the foot: at most (toe + margin - 0.505) x (0.1 + 2 margin)
-  const double notch = (toe + params.margin - 0.505) * (0.10 + 2 * params.margin);
-  EXPECT_LT(map[1].area, before[1].area);
-  EXPECT_GT(map[1].area, before[1].area - notch - 1e-9);
+  EXPECT_NEAR(min_x_over(map[1], -0.5, 0.5), toe + params.margin, 1e-12);
+  EXPECT_NEAR(min_x_over(map[1], -0.5, -0.3), toe + params.margin, 1e-12);
+  for (size_t i = 0; i < map[1].boundary.size(); ++i) {
+    EXPECT_DOUBLE_EQ(map[1].boundary[i].z(), 0.30);
+    EXPECT_DOUBLE_EQ(map[1].boundary[i].y(), before[1].boundary[i].y());
+    if (before[1].boundary[i].x() >= toe + params.margin) {
+      EXPECT_EQ(map[1].boundary[i], before[1].boundary[i]);
+    }
+  }
+  EXPECT_NEAR(map[1].area, (0.825 - toe - params.margin) * 1.0, 1e-9);
 }
 
 TEST(BodyFreeSpace, ASurfaceAboveTheBodyOrTiltedPlanesKeepTheirHeights) {

@@ -53,15 +53,26 @@ int clip_surfaces_to_body(std::vector<MapSurface>& surfaces, const std::vector<R
       if (f.z0 > plane_z(s, cx, cy) - params.below) continue;  // on the surface or above it
       const double x0 = f.x0 - params.margin, x1 = f.x1 + params.margin;
       const double y0 = f.y0 - params.margin, y1 = f.y1 + params.margin;
+      const bool overlaps = std::any_of(s.boundary.begin(), s.boundary.end(), [&](const Vec3& p) {
+        return p.x() > x0 && p.x() < x1 && p.y() > y0 && p.y() < y1;
+      });
+      if (!overlaps) continue;
+      // The cut through the side of the footprint that moves the boundary least: the surface
+      // then ends at that side along its whole length, as the top of the planners' box does.
+      // Sides: keep x >= x1, x <= x0, y >= y1, y <= y0.
+      double cost[4] = {0, 0, 0, 0};
+      for (const Vec3& p : s.boundary) {
+        cost[0] += std::max(0.0, x1 - p.x());
+        cost[1] += std::max(0.0, p.x() - x0);
+        cost[2] += std::max(0.0, y1 - p.y());
+        cost[3] += std::max(0.0, p.y() - y0);
+      }
+      const int k = static_cast<int>(std::min_element(cost, cost + 4) - cost);
       for (Vec3& p : s.boundary) {
-        if (p.x() <= x0 || p.x() >= x1 || p.y() <= y0 || p.y() >= y1) continue;
-        // out through the nearest side
-        const double d[4] = {p.x() - x0, x1 - p.x(), p.y() - y0, y1 - p.y()};
-        const int k = static_cast<int>(std::min_element(d, d + 4) - d);
-        if (k == 0) p.x() = x0;
-        if (k == 1) p.x() = x1;
-        if (k == 2) p.y() = y0;
-        if (k == 3) p.y() = y1;
+        double& c = k < 2 ? p.x() : p.y();
+        const double limit = k == 0 ? x1 : k == 1 ? x0 : k == 2 ? y1 : y0;
+        if ((k % 2 == 0 && c >= limit) || (k % 2 == 1 && c <= limit)) continue;
+        c = limit;
         p.z() = plane_z(s, p.x(), p.y());
         ++moved;
         changed = true;

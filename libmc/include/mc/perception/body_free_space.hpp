@@ -18,10 +18,11 @@ struct BodyClipParams {
   double margin = 0.005;  // [m] kept between a clipped boundary and the body's footprint
 };
 
-// Moves every boundary point of a surface that lies over the footprint of a body primitive
-// below its plane (the primitive's world bounding box in x, y, grown by the margin) out to the
-// nearest side of that footprint, on the surface's plane, and updates its area. Returns the
-// number of points moved.
+// A surface whose boundary reaches over the footprint of a body primitive below its plane (the
+// primitive's world bounding box in x, y, grown by the margin) is cut along one side of that
+// footprint, the side that moves its boundary least: every boundary point beyond it moves onto
+// it (on the surface's plane), so the surface ends there along its whole length, as the box the
+// planners put under a surface does. Its area is updated. Returns the number of points moved.
 int clip_surfaces_to_body(std::vector<MapSurface>& surfaces, const std::vector<RenderPrimitive>& body,
                           const BodyClipParams& params = {});
 
