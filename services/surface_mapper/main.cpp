@@ -70,7 +70,11 @@ mc::rt::ConfigSchema schema() {
         "[m] a surface cannot reach over a part of the robot whose lowest point is this far under its plane "
         "(body_free_space.hpp)",
         0.0, 1.0);
-  s.add("body_clip.margin", 0.005, "[m] kept between such a surface's boundary and the body's footprint", 0.0, 0.2);
+  s.add(
+      "body_clip.margin", 0.015,
+      "[m] kept between such a surface's boundary and the body's footprint: more than the clearance contact_planner's "
+      "stances keep (7.5 mm), so the stance the robot stands in is one it accepts",
+      0.0, 0.2);
   return s;
 }
 

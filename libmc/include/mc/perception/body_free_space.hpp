@@ -14,8 +14,11 @@
 namespace mc {
 
 struct BodyClipParams {
-  double below = 0.02;    // [m] a body part counts when its lowest point is this far under the plane
-  double margin = 0.005;  // [m] kept between a clipped boundary and the body's footprint
+  double below = 0.02;  // [m] a body part counts when its lowest point is this far under the plane
+  // [m] kept between a clipped boundary and the body's footprint: more than the clearance a
+  // planner's stance keeps from what it does not stand on (contact_planner: 7.5 mm of its 1 cm),
+  // so the stance the robot stands in is one the planner accepts
+  double margin = 0.015;
 };
 
 // A surface whose boundary reaches over the footprint of a body primitive below its plane (the
