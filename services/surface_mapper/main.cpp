@@ -66,7 +66,7 @@ mc::rt::ConfigSchema schema() {
   s.add("obstacles.size", std::vector<double>{6.0, 6.0, 2.5}, "[m] of the grid, centred on the first camera");
   s.add("obstacles.z_min", -0.25, "[m] world height of the grid's floor");
   s.add("obstacles.self_padding", 0.03, "[m] inflation of the robot's links for the self filter", 0.0);
-  s.add("body_clip.below", 0.02,
+  s.add("body_clip.below", 0.04,
         "[m] a surface cannot reach over a part of the robot whose lowest point is this far under its plane "
         "(body_free_space.hpp)",
         0.0, 1.0);

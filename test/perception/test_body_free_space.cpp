@@ -67,6 +67,15 @@ TEST(BodyFreeSpace, ATreadReachingOverTheToeIsCutBackToIt) {
   EXPECT_NEAR(map[1].area, (0.825 - toe - params.margin) * 1.0, 1e-9);
 }
 
+// A perceived map 1.6 degrees off put tread 1 23 mm above the sole standing on it: the tread
+// the robot stands on is not cut away (a body part counts from `below` under the plane).
+TEST(BodyFreeSpace, TheTreadUnderASoleIsKeptWhenTheMapStandsTooHigh) {
+  std::vector<MapSurface> map = {rectangle(0.25, 0.53, -0.5, 0.5, 0.173)};
+  const std::vector<MapSurface> before = map;
+  EXPECT_EQ(clip_surfaces_to_body(map, {box(Vec3(0.41, 0.095, 0.185), Vec3(0.22, 0.10, 0.07))}), 0);
+  EXPECT_DOUBLE_EQ(map[0].area, before[0].area);
+}
+
 TEST(BodyFreeSpace, ASurfaceAboveTheBodyOrTiltedPlanesKeepTheirHeights) {
   // a sloped surface (10 degrees about y) over a foot: points moved stay on its plane
   MapSurface ramp = rectangle(0.0, 1.0, -0.5, 0.5, 0.3);

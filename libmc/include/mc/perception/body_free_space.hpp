@@ -14,7 +14,10 @@
 namespace mc {
 
 struct BodyClipParams {
-  double below = 0.02;  // [m] a body part counts when its lowest point is this far under the plane
+  // [m] a body part counts when its lowest point is this far under the plane: more than the
+  // map's height error (a perceived map 1.6 degrees off tilted its treads by 23 mm at the robot,
+  // and at 2 cm the sole standing on tread 1 cut tread 1 away), less than a 5 cm rise
+  double below = 0.04;
   // [m] kept between a clipped boundary and the body's footprint: more than the clearance a
   // planner's stance keeps from what it does not stand on (contact_planner: 7.5 mm of its 1 cm),
   // so the stance the robot stands in is one the planner accepts
