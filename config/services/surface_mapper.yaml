@@ -11,7 +11,8 @@ segmentation:             # steps 3-4 on the image downsampled by analysis_scale
   {analysis_scale: 2, normal_window: 3, normal_offset: 2, flood_angle: 0.12, min_cluster_fraction: 0.01,
    max_tilt: 0.35}
 map: {bins: 72, gain: 0.2, match_distance: 0.25, match_angle: 0.25, max_correction: 0.25,
-      drift_floor: 0.01, drift_per_metre: 0.02}  # [m], [m/m]: how far the odometry may be off
+      drift_floor: 0.01, drift_per_metre: 0.02,  # [m], [m/m]: how far the odometry may be off
+      publish_after: 2}   # frames a surface is seen in before SURFACE_MAP carries it
 obstacles:
   enabled: true
   every: 3                # insert every 3rd frame (10 Hz)

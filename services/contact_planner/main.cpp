@@ -34,7 +34,6 @@ mc::rt::ConfigSchema schema() {
         "map.affordances of SCENE (nothing else of SCENE)");
   s.add("map.friction", 0.7, "friction assumed of perceived surfaces", 0.0, 10.0);
   s.add("map.floor_thickness", 0.1, "[m] the surfaces' solids reach this far below the lowest one", 0.001, 10.0);
-  s.add("map.min_observations", int64_t{2}, "a surface seen in fewer frames is not used", 1.0, 1e6);
   s.add("map.affordances", std::vector<std::string>{"handrail"}, "SCENE shapes kept in map mode when present");
   s.add("queue", int64_t{4}, "requests waiting at most; more are refused", 1.0, 1000.0);
   s.add("start_lead", 0.1,
@@ -366,7 +365,6 @@ int run(Service& svc) {
   p.map_terrain = terrain == "map";
   p.map_options.friction = cfg.get<double>("map.friction");
   p.map_options.floor_thickness = cfg.get<double>("map.floor_thickness");
-  p.map_options.min_observations = static_cast<int>(cfg.get<int64_t>("map.min_observations"));
   p.map_options.affordances = cfg.get<std::vector<std::string>>("map.affordances");
   p.max_state_age = cfg.get<double>("max_state_age");
   p.max_time_limit = cfg.get<double>("max_time_limit");

@@ -42,10 +42,6 @@ void terrain_from_map(const surface_map_t& map, const scene_t& scene, const std:
   solid.bottom_z = lowest - o.floor_thickness;
   for (const auto& s : map.surfaces) {
     const std::string name = "surface_" + std::to_string(s.id);
-    if (s.observation_count < o.min_observations) {
-      notes.push_back(name + ": seen in " + std::to_string(s.observation_count) + " frame(s)");
-      continue;
-    }
     std::vector<Vec3> boundary;
     boundary.reserve(s.boundary.size());
     for (const auto& p : s.boundary) boundary.push_back(vec(p.data()));

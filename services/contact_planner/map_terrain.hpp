@@ -22,7 +22,6 @@ namespace mc {
 struct MapTerrainOptions {
   double friction = 0.7;                                // assumed of perceived surfaces and under the soles
   double floor_thickness = 0.1;                         // [m] the solids reach this far below the lowest surface
-  int min_observations = 2;                             // a surface seen in fewer frames is not used
   std::vector<std::string> affordances = {"handrail"};  // SCENE shapes kept when present
   Eigen::Vector2d sole_min = {-0.1, -0.05}, sole_max = {0.1, 0.05};  // sole rectangle [m]
   double sole_patch_margin = 0.02;                                   // [m] the patch is this much larger on each side

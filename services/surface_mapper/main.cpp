@@ -75,6 +75,10 @@ mc::rt::ConfigSchema schema() {
       "[m] kept between such a surface's boundary and the body's footprint: more than the clearance contact_planner's "
       "stances keep (7.5 mm), so the stance the robot stands in is one it accepts",
       0.0, 0.2);
+  s.add("map.publish_after", int64_t{2},
+        "a surface is published once seen in this many frames (one frame's segment may be spurious): every "
+        "consumer of SURFACE_MAP sees the same confirmed surfaces",
+        1.0, 1e6);
   return s;
 }
 
@@ -95,7 +99,8 @@ class Mapper {
  public:
   Mapper(mc::SegmentationParams seg, mc::SurfaceMapParams map, mc::ObstacleGridParams grid, bool obstacles,
          int obstacles_every, int publish_every, mc::DepthMultipliers multipliers, double max_speed,
-         double max_turn_rate, mc::SelfFilterParams self, double self_padding, mc::BodyClipParams body_clip)
+         double max_turn_rate, mc::SelfFilterParams self, double self_padding, mc::BodyClipParams body_clip,
+         int publish_after)
       : segmenter_(seg),
         self_(self),
         self_padding_(self_padding),
@@ -107,7 +112,8 @@ class Mapper {
         multipliers_(std::move(multipliers)),
         max_speed_(max_speed),
         max_turn_rate_(max_turn_rate),
-        body_clip_(body_clip) {}
+        body_clip_(body_clip),
+        publish_after_(publish_after) {}
 
   // One frame; throws nothing: problems come back in Output::problem.
   Output process(const Job& job) {
@@ -171,7 +177,10 @@ class Mapper {
     last_update_ = up;
     std::vector<mc::MapSurface> world = map_.world_surfaces();
     clip_to_body(job, world);
-    out.surfaces = mc::convert::to_msg(world, m.utime);
+    std::vector<mc::MapSurface> confirmed;
+    for (const mc::MapSurface& w : world)
+      if (w.observations >= publish_after_) confirmed.push_back(w);
+    out.surfaces = mc::convert::to_msg(confirmed, m.utime);
     ++frames_;
     // The obstacles where the map is: the camera pose after the alignment.
     if (obstacles_ && (frames_ - 1) % obstacles_every_ == 0) insert_obstacles(job, map_.world_T_camera(), world, out);
@@ -265,6 +274,7 @@ class Mapper {
   bool told_multipliers_ = false, told_no_state_ = false;
   double max_speed_, max_turn_rate_;  // [m/s], [rad/s] of the camera; faster is a jump
   mc::BodyClipParams body_clip_;
+  int publish_after_ = 2;  // seen in this many frames before it is published
   std::vector<mc::RenderPrimitive> body_;  // the robot's links at the image's state, unpadded
 };
 
@@ -411,7 +421,8 @@ int main(int argc, char** argv) {
                       static_cast<int>(c.get<int64_t>("obstacles.publish_every")), std::move(multipliers),
                       c.get<double>("max_camera_speed"), c.get<double>("max_camera_turn_rate"), self_params,
                       c.get<double>("self_filter.padding"),
-                      mc::BodyClipParams{c.get<double>("body_clip.below"), c.get<double>("body_clip.margin")});
+                      mc::BodyClipParams{c.get<double>("body_clip.below"), c.get<double>("body_clip.margin")},
+                      static_cast<int>(c.get<int64_t>("map.publish_after")));
         Worker worker(mapper, queue == "all", static_cast<size_t>(c.get<int64_t>("max_queue")));
 
         std::shared_ptr<const mc::Model> model;
