@@ -12,6 +12,7 @@ segmentation:             # steps 3-4 on the image downsampled by analysis_scale
    max_tilt: 0.35}
 map: {bins: 72, gain: 0.2, match_distance: 0.25, match_angle: 0.25, max_correction: 0.25,
       drift_floor: 0.01, drift_per_metre: 0.02,  # [m], [m/m]: how far the odometry may be off
+      tilt_from_odometry: true,  # roll and pitch from the IMU: the alignment corrects x, y, z, yaw
       publish_after: 2}   # frames a surface is seen in before SURFACE_MAP carries it
 obstacles:
   enabled: true

@@ -59,6 +59,9 @@ mc::rt::ConfigSchema schema() {
   s.add("map.max_correction", 0.25, "[m] and [rad]: a larger alignment is refused", 0.001);
   s.add("map.drift_floor", 0.01, "[m] and [rad]: an alignment may take the camera this far from its odometry", 0.0);
   s.add("map.drift_per_metre", 0.02, "... plus this much per metre the camera travelled", 0.0);
+  s.add("map.tilt_from_odometry", true,
+        "the camera pose's roll and pitch do not drift (an IMU observes gravity): the alignment corrects position "
+        "and yaw only; false: all six");
   s.add("obstacles.enabled", true, "fill and publish OBSTACLE_MAP");
   s.add("obstacles.every", int64_t{3}, "insert every n-th frame into the grid", 1.0, 1000.0);
   s.add("obstacles.publish_every", int64_t{15}, "publish OBSTACLE_MAP every n-th frame", 1.0, 1000.0);
@@ -315,12 +318,12 @@ class Worker {
   struct Stats {
     int64_t processed = 0, dropped = 0;
     double last_ms = 0;
-    int observed = 0, map_size = 0, observed_directions = 0;
+    int observed = 0, map_size = 0, observed_directions = 0, directions = 6;
     bool aligned = false;
   };
   Stats stats() {
     std::lock_guard<std::mutex> l(mu_);
-    return {processed_, dropped_, last_ms_, observed_, map_size_, observed_directions_, aligned_};
+    return {processed_, dropped_, last_ms_, observed_, map_size_, observed_directions_, directions_, aligned_};
   }
 
  private:
@@ -349,6 +352,7 @@ class Worker {
       observed_ = mapper_.last_update().observed;
       aligned_ = mapper_.last_update().aligned;
       observed_directions_ = mapper_.last_update().observed_directions;
+      directions_ = mapper_.last_update().directions;
       map_size_ = static_cast<int>(mapper_.map_size());
       outbox_.push_back(std::move(out));
     }
@@ -364,7 +368,7 @@ class Worker {
   bool stop_ = false;
   int64_t processed_ = 0, dropped_ = 0;
   double last_ms_ = 0;
-  int observed_ = 0, map_size_ = 0, observed_directions_ = 0;
+  int observed_ = 0, map_size_ = 0, observed_directions_ = 0, directions_ = 6;
   bool aligned_ = false;
   std::thread thread_;
 };
@@ -391,6 +395,7 @@ int main(int argc, char** argv) {
         map.max_correction = c.get<double>("map.max_correction");
         map.drift_floor = c.get<double>("map.drift_floor");
         map.drift_per_metre = c.get<double>("map.drift_per_metre");
+        map.tilt_from_odometry = c.get<bool>("map.tilt_from_odometry");
         mc::ObstacleGridParams grid;
         grid.resolution = c.get<double>("obstacles.resolution");
         const std::vector<double> size = c.get<std::vector<double>>("obstacles.size");
@@ -474,7 +479,7 @@ int main(int argc, char** argv) {
           std::snprintf(
               line, sizeof line, "%lld frames, %lld dropped; last: %d surfaces seen, %d mapped, %s, %.1f ms",
               static_cast<long long>(s.processed), static_cast<long long>(s.dropped), s.observed, s.map_size,
-              s.aligned ? ("aligned in " + std::to_string(s.observed_directions) + " of 6").c_str() : "pose trusted",
+              s.aligned ? ("aligned in " + std::to_string(s.observed_directions) + " of " + std::to_string(s.directions)).c_str() : "pose trusted",
               s.last_ms);
           svc.set_state(Service::State::kOk, line);
         });

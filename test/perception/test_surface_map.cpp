@@ -110,23 +110,80 @@ TEST(SurfaceMap, PiecesOfOneSurfaceAreOneAndSeparateStonesStayApart) {
   }
 }
 
-TEST(SurfaceMap, OnePlaneSeenInPartCorrectsOnlyHeightAndTilt) {
-  SurfaceMap map(poor_odometry());
+// The floor seen in part, from a pose 3 cm, 2 cm high and 0.02 rad of yaw off: returns the update
+// and the camera pose the map settled on.
+MapUpdate floor_seen_in_part(SurfaceMapParams params, Pose& truth, Pose& reported, Pose& estimate) {
+  SurfaceMap map(params);
   const Pose p0 = camera_at(0, 0);
   map.update({rectangle(-1, 2, -1, 1, 0.0, p0, false)}, p0, 0);  // the floor, cut by the image border
-  // The robot moved 0.05 m; the pose says 0.08 m, 2 cm too high and 0.02 rad of yaw off.
-  const Pose truth = camera_at(0.05, 0);
-  Pose reported = camera_at(0.08, 0.02);
+  truth = camera_at(0.05, 0);
+  reported = camera_at(0.08, 0.02);
   reported.p.z() += 0.02;
   const MapUpdate u = map.update({rectangle(-1, 2, -1, 1, 0.0, truth, false)}, reported, 1);
+  estimate = map.world_T_camera();
+  return u;
+}
+
+TEST(SurfaceMap, OnePlaneSeenInPartCorrectsOnlyHeightAndTilt) {
+  SurfaceMapParams params = poor_odometry();
+  params.tilt_from_odometry = false;
+  Pose truth, reported, est;
+  const MapUpdate u = floor_seen_in_part(params, truth, reported, est);
   EXPECT_TRUE(u.aligned) << u.note;
   // A plane observes its offset and its normal's two tilts, nothing along it or about it.
+  EXPECT_EQ(u.directions, 6);
   EXPECT_EQ(u.observed_directions, 3);
-  const Pose est = map.world_T_camera();
   EXPECT_NEAR(est.p.z(), truth.p.z(), 1e-6);
   EXPECT_NEAR(est.p.x(), reported.p.x(), 1e-6);
   EXPECT_NEAR(est.p.y(), reported.p.y(), 1e-6);
   EXPECT_NEAR(Eigen::AngleAxisd(est.R.transpose() * reported.R).angle(), 0, 1e-6);
+}
+
+TEST(SurfaceMap, WithTiltFromTheOdometryOnePlaneCorrectsOnlyHeight) {
+  Pose truth, reported, est;
+  const MapUpdate u = floor_seen_in_part(poor_odometry(), truth, reported, est);
+  EXPECT_TRUE(u.aligned) << u.note;
+  EXPECT_EQ(u.directions, 4);  // x, y, z and yaw
+  EXPECT_EQ(u.observed_directions, 1);
+  EXPECT_NEAR(est.p.z(), truth.p.z(), 1e-6);
+  EXPECT_NEAR(est.p.x(), reported.p.x(), 1e-6);
+  EXPECT_NEAR(est.p.y(), reported.p.y(), 1e-6);
+  EXPECT_NEAR(Eigen::AngleAxisd(est.R.transpose() * reported.R).angle(), 0, 1e-6);
+}
+
+// Normals a frame gets wrong (noise, the robot's own leg cutting a tread) would turn the camera
+// with every alignment of all six directions; with the tilt from the odometry the alignment can
+// only turn it about the vertical. Each frame's treads here are tilted 1 degree about a random
+// horizontal axis (more than the segmenter's normals are off); the exact odometry's tilt stays and
+// the treads stay level and at their height.
+TEST(SurfaceMap, NormalsOffInEveryFrameDoNotTiltTheMap) {
+  std::mt19937 rng(3);
+  std::uniform_real_distribution<double> heading(-3.14159, 3.14159);
+  SurfaceMapParams params;  // the default drift budget: exact odometry
+  params.tilt_from_odometry = !getenv("MC_ALL_SIX");
+  SurfaceMap map(params);
+  double worst_tilt = 0, worst_height = 0;
+  for (int f = 0; f < 120; ++f) {
+    const Pose truth = camera_at(0.004 * f, 0.1 * std::sin(0.2 * f));
+    std::vector<Surface> seen = stairs_seen_from(truth);
+    const double a = heading(rng);
+    const Mat3 off = Eigen::AngleAxisd(0.0175, truth.R.transpose() * Vec3(std::cos(a), std::sin(a), 0)).matrix();
+    for (Surface& s : seen) s.normal = off * s.normal;  // the plane's points stay
+    map.update(seen, truth, f);
+    // the world's up seen from the true camera and from the map's estimate of it
+    const Vec3 up_true = truth.R.transpose() * Vec3::UnitZ(), up_est = map.world_T_camera().R.transpose() * Vec3::UnitZ();
+    worst_tilt = std::max(worst_tilt, std::asin(std::min(1.0, up_true.cross(up_est).norm())));
+  }
+  EXPECT_LT(worst_tilt, 1e-9) << "the camera's tilt is the odometry's";
+  const double treads[] = {0.05, 0.10, 0.15, 0.3};
+  for (const MapSurface& m : map.world_surfaces()) {
+    double nearest = 1e9;
+    for (double z : treads) nearest = std::min(nearest, std::fabs(m.centroid.z() - z));
+    worst_height = std::max(worst_height, nearest);
+    // The low-pass averages the frames' random tilts: well under the 1 degree of each.
+    EXPECT_LT(std::acos(m.normal.z()), 0.5 * 0.0175) << "surface " << m.id;
+  }
+  EXPECT_LT(worst_height, 0.005);
 }
 
 // Bad matches (a tread occluded by the one before it passes for whole, its centroid 0.1 m short

@@ -2,6 +2,7 @@
 
 #include <Eigen/Cholesky>
 #include <Eigen/Eigenvalues>
+#include <optional>
 #include <sstream>
 
 namespace mc {
@@ -17,10 +18,20 @@ std::string AlignmentWeights::check() const {
   return e.str();
 }
 
-Alignment align_to_map(const std::vector<SurfaceMatch>& matches, const AlignmentWeights& w) {
+Alignment align_to_map(const std::vector<SurfaceMatch>& matches, const AlignmentWeights& w,
+                       const std::optional<Vec3>& vertical) {
   using Mat6 = Eigen::Matrix<double, 6, 6>;
   using Vec6 = Eigen::Matrix<double, 6, 1>;
   Alignment out;
+  // The parameters: (t, w) = B y. All six, or (with `vertical`) t and a rotation about the vertical only.
+  const int n = vertical ? 4 : 6;
+  Eigen::MatrixXd B = Eigen::MatrixXd::Zero(6, n);
+  B.topLeftCorner<3, 3>().setIdentity();
+  if (vertical)
+    B.block<3, 1>(3, 3) = vertical->normalized();
+  else
+    B.bottomRightCorner<3, 3>().setIdentity();
+  out.directions = n;
   if (matches.empty()) return out;
   // Rotate about the frame centroids' mean: translation and rotation decouple.
   Vec3 pivot = Vec3::Zero();
@@ -30,17 +41,19 @@ Alignment align_to_map(const std::vector<SurfaceMatch>& matches, const Alignment
   Mat3 R = Mat3::Identity();
   Vec3 t = Vec3::Zero();  // p' = R (p - pivot) + pivot + t
   // Position and rotation in units of their prior sigmas, so that the two compare.
-  Mat6 scale = Mat6::Zero();
-  scale.diagonal() << Vec3::Constant(w.prior_position), Vec3::Constant(w.prior_rotation);
+  Eigen::VectorXd sigmas(n);
+  sigmas.head<3>().setConstant(w.prior_position);
+  sigmas.tail(n - 3).setConstant(w.prior_rotation);
+  const Eigen::MatrixXd scale = sigmas.asDiagonal(), scale_inv = sigmas.cwiseInverse().asDiagonal();
   double cost = 0;
   for (int iteration = 0; iteration < 10; ++iteration) {
-    Mat6 H = Mat6::Zero();
-    Vec6 g = Vec6::Zero();
+    Mat6 H6 = Mat6::Zero();
+    Vec6 g6 = Vec6::Zero();
     cost = 0;
     auto add = [&](const Eigen::Matrix<double, Eigen::Dynamic, 6>& J, const Eigen::VectorXd& r, double sigma) {
       const double s = 1 / (sigma * sigma);
-      H += s * J.transpose() * J;
-      g += s * J.transpose() * r;
+      H6 += s * J.transpose() * J;
+      g6 += s * J.transpose() * r;
       cost += s * r.squaredNorm();
     };
     for (const SurfaceMatch& m : matches) {
@@ -52,28 +65,30 @@ Alignment align_to_map(const std::vector<SurfaceMatch>& matches, const Alignment
       if (m.whole) add(Jp, m.map_centroid - p, w.centroid_sigma);
       add(m.map_normal.transpose() * Jp, Eigen::VectorXd::Constant(1, m.map_normal.dot(m.map_centroid - p)),
           w.plane_sigma);
-      const Vec3 n = R * m.frame_normal;
+      const Vec3 nf = R * m.frame_normal;
       Eigen::Matrix<double, 3, 6> Jn;
-      Jn << Mat3::Zero(), -skew(n);
-      add(Jn, m.map_normal - n, w.normal_sigma);
+      Jn << Mat3::Zero(), -skew(nf);
+      add(Jn, m.map_normal - nf, w.normal_sigma);
     }
+    Eigen::MatrixXd H = B.transpose() * H6 * B;
+    Eigen::VectorXd g = B.transpose() * g6;
     // The prior holds the correction at zero along the directions the matches do not observe
     // (information below observed_ratio times the prior's) and leaves the others to the data.
-    const Eigen::SelfAdjointEigenSolver<Mat6> eig(scale * H * scale);
-    Mat6 prior_scaled = 1e-9 * Mat6::Identity();
+    const Eigen::SelfAdjointEigenSolver<Eigen::MatrixXd> eig(scale * H * scale);
+    Eigen::MatrixXd prior_scaled = 1e-9 * Eigen::MatrixXd::Identity(n, n);
     out.observed_directions = 0;
-    for (int i = 0; i < 6; ++i) {
+    for (int i = 0; i < n; ++i) {
       if (eig.eigenvalues()(i) >= w.observed_ratio)
         ++out.observed_directions;
       else
         prior_scaled += eig.eigenvectors().col(i) * eig.eigenvectors().col(i).transpose();
     }
-    const Mat6 prior = scale.inverse() * prior_scaled * scale.inverse();
+    const Eigen::MatrixXd prior = scale_inv * prior_scaled * scale_inv;
     Vec6 x;
     x << t, log_so3(R);
     H += prior;
-    g -= prior * x;
-    const Vec6 step = H.ldlt().solve(g);
+    g -= prior * (B.transpose() * x);
+    const Vec6 step = B * H.ldlt().solve(g);
     t += step.head<3>();
     R = exp_so3(step.tail<3>()) * R;
     if (step.norm() < 1e-12) break;

@@ -245,7 +245,10 @@ MapUpdate SurfaceMap::update(const std::vector<Surface>& surfaces, const Pose& w
         up.note = std::to_string(pairs.size()) + " matches: camera pose trusted";
         break;
       }
-      const Alignment a = align_to_map(pairs, params_.alignment);
+      const std::optional<Vec3> vertical =
+          params_.tilt_from_odometry ? std::optional<Vec3>(world_T_map_.R.transpose() * Vec3::UnitZ()) : std::nullopt;
+      const Alignment a = align_to_map(pairs, params_.alignment, vertical);
+      up.directions = a.directions;
       const Pose& T = a.correction;
       const Pose total = T * up.correction;  // the frame's correction so far, bounded as a whole
       const double angle = Eigen::AngleAxisd(total.R).angle();
@@ -283,7 +286,7 @@ MapUpdate SurfaceMap::update(const std::vector<Surface>& surfaces, const Pose& w
 
   for (size_t o = 0; o < obs.size(); ++o) {
     if (matches[o] >= 0) {
-      fuse(surfaces_[matches[o]], obs[o], up.observed_directions == 6, utime);
+      fuse(surfaces_[matches[o]], obs[o], up.observed_directions == up.directions, utime);
       ++up.matched;
       ++up.fused;
       continue;
@@ -291,7 +294,7 @@ MapUpdate SurfaceMap::update(const std::vector<Surface>& surfaces, const Pose& w
     // A second piece of a matched surface (an occluder, the robot's own leg, splits the floor in
     // the image): fused into the surface it overlaps, not added as another.
     if (const int m = overlapping(obs[o]); m >= 0) {
-      fuse(surfaces_[static_cast<size_t>(m)], obs[o], up.observed_directions == 6, utime);
+      fuse(surfaces_[static_cast<size_t>(m)], obs[o], up.observed_directions == up.directions, utime);
       ++up.fused;
       continue;
     }

@@ -10,8 +10,14 @@
 // (stairs seen only in part leave x, y and yaw free) keeps the pose prediction: a prior of the
 // prediction's own uncertainty holds the correction at zero there and only there, so observed
 // directions are not biased towards the prediction.
+//
+// Roll and pitch may be left out: an IMU observes gravity, so the odometry's tilt does not drift,
+// while noise on the matched normals would tilt the map a little with every frame (a map 1.6
+// degrees off stood 2-3 cm too high at the top of the building stairs). With `vertical` (the
+// world's up in the map frame) the correction is a translation and a rotation about it.
 #pragma once
 
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -38,10 +44,12 @@ struct SurfaceMatch {
 
 struct Alignment {
   Pose correction;              // apply to the frame: correction * frame ~ map
-  int observed_directions = 0;  // of 6 (x, y, z, roll, pitch, yaw in the map frame)
+  int directions = 6;           // corrected: 6 (x, y, z, roll, pitch, yaw), or 4 (x, y, z, yaw)
+  int observed_directions = 0;  // of those
   double rms = 0;               // weighted residual of the matches after the correction
 };
 
-Alignment align_to_map(const std::vector<SurfaceMatch>& matches, const AlignmentWeights& weights = {});
+Alignment align_to_map(const std::vector<SurfaceMatch>& matches, const AlignmentWeights& weights = {},
+                       const std::optional<Vec3>& vertical = std::nullopt);
 
 }  // namespace mc

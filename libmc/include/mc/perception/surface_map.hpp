@@ -8,7 +8,7 @@
 // piece of a matched one, and map surfaces that grew into each other in one plane): centroid and
 // normal by a 1/5 low-pass, boundaries by angular bins about the centroid keeping the farthest
 // point per bin (a surface already seen whole takes boundary points only from frames aligned in
-// all six directions: a frame that kept part of its pose prediction would smear the edges out);
+// all its directions: a frame that kept part of its pose prediction would smear the edges out);
 // the others are added. Ids are stable; the map is published in the world frame.
 #pragma once
 
@@ -38,6 +38,9 @@ struct SurfaceMapParams {
   // 0.2 m). Set them to the odometry's error: a robot's kinematic odometry, a SLAM's pose.
   double drift_floor = 0.01;
   double drift_per_metre = 0.02;
+  // The odometry's roll and pitch do not drift (an IMU observes gravity): the alignment corrects
+  // position and yaw only (map_alignment.hpp). false: all six, for a pose source without gravity.
+  bool tilt_from_odometry = true;
   AlignmentWeights alignment;
   std::string check() const;
 };
@@ -58,7 +61,8 @@ struct MapUpdate {
   int merged = 0;               // map surfaces merged into another (pieces of one surface)
   int iterations = 0;           // match-align rounds
   bool aligned = false;         // the frame was aligned to the map (else the camera pose was trusted)
-  int observed_directions = 0;  // of the 6 of the pose the matches constrained (map_alignment.hpp)
+  int directions = 6;           // the alignment corrects: 6, or 4 with tilt_from_odometry
+  int observed_directions = 0;  // of those, the matches constrained (map_alignment.hpp)
   Pose correction;              // applied to the pose prediction, map frame
   std::string note;             // why no alignment, when there was none
 };
