@@ -29,7 +29,8 @@ add_test(NAME udp.service_rejects_bad_messages COMMAND test_monitor_udp)
 set(script_env
   MC_ROOT=${PROJECT_SOURCE_DIR} MC_BUILD_DIR=${PROJECT_BINARY_DIR}
   LCM_PEER=$<TARGET_FILE:lcm_peer> MC_TOOL=$<TARGET_FILE:mc_tool>
-  MODEL_PUBLISHER=$<TARGET_FILE:model_publisher> BULLET_SIM=$<TARGET_FILE:bullet_sim>)
+  MODEL_PUBLISHER=$<TARGET_FILE:model_publisher> BULLET_SIM=$<TARGET_FILE:bullet_sim>
+  WHOLE_BODY_CTRL=$<TARGET_FILE:whole_body_ctrl>)
 function(mc_script_test name script)
   add_test(NAME ${name} COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/${script})
   set_tests_properties(${name} PROPERTIES ENVIRONMENT "${script_env}" ${ARGN})

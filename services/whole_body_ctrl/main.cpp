@@ -3,6 +3,7 @@
 //   out: ROBOT_COMMAND (joint torques), SIM_COMMAND (grasp/release: the gripper), CONTROLLER_STATUS
 // The modes and safety rules are mc::Supervisor's (libmc/include/mc/control/supervisor.hpp);
 // this adapter decodes messages for it, publishes what it commands and reports mode changes.
+#include <algorithm>
 #include <chrono>
 #include <optional>
 
@@ -24,10 +25,56 @@ namespace {
 using mc::rt::Service;
 using Status = mc::controller_status_t;
 
+std::vector<double> to_vector(const Eigen::VectorXd& v) {
+  return {v.data(), v.data() + v.size()};
+}
+
+// The balance gains of eq. (28); the defaults are BalanceGains' (TORO's, 76 kg).
+void add_gains(mc::rt::ConfigSchema& s) {
+  const mc::BalanceGains g;
+  s.add("gains.com_stiffness", to_vector(g.com_stiffness), "[N/m] K_t of the CoM (x, y, z)");
+  s.add("gains.com_damping", to_vector(g.com_damping), "[N s/m] D_t");
+  s.add("gains.hip_stiffness", to_vector(g.hip_stiffness), "[N m/rad] K_r of the hip orientation (x, y, z)");
+  s.add("gains.hip_damping", to_vector(g.hip_damping), "[N m s/rad] D_r");
+  s.add("gains.interaction_stiffness", g.interaction_stiffness, "[N/m] K_i of an end effector not balancing", 0.0);
+  s.add("gains.interaction_damping", g.interaction_damping, "[N s/m]", 0.0);
+  s.add("gains.interaction_rot_stiffness", g.interaction_rot_stiffness, "[N m/rad]", 0.0);
+  s.add("gains.interaction_rot_damping", g.interaction_rot_damping, "[N m s/rad]", 0.0);
+  s.add("gains.joint_stiffness", g.joint_stiffness, "K_q of a joint per N m of its effort limit [1/rad]", 0.0);
+  s.add("gains.joint_damping", g.joint_damping, "D_q of a joint per N m of its effort limit [s/rad]", 0.0);
+  s.add("gains.ramp_weight", g.ramp_weight, "w_ramp of a contact being loaded or unloaded", 0.0);
+  s.add("gains.cop_margin", to_vector(g.cop_margin), "[m] the centre of pressure kept this far inside a sole (x, y)");
+  s.add("gains.torsional_friction_scale", g.torsional_friction_scale, "scales mu~ of eq. (8)", 0.0, 1.0);
+}
+
+mc::BalanceGains read_gains(const mc::rt::Config& cfg) {
+  auto vec = [&](const std::string& key, int n) {
+    const auto& v = cfg.get<std::vector<double>>(key);
+    if (static_cast<int>(v.size()) != n || std::any_of(v.begin(), v.end(), [](double x) { return !(x >= 0); }))
+      throw std::runtime_error("config key '" + key + "': " + std::to_string(n) + " numbers >= 0");
+    return Eigen::Map<const Eigen::VectorXd>(v.data(), n).eval();
+  };
+  mc::BalanceGains g;
+  g.com_stiffness = vec("gains.com_stiffness", 3), g.com_damping = vec("gains.com_damping", 3);
+  g.hip_stiffness = vec("gains.hip_stiffness", 3), g.hip_damping = vec("gains.hip_damping", 3);
+  g.interaction_stiffness = cfg.get<double>("gains.interaction_stiffness");
+  g.interaction_damping = cfg.get<double>("gains.interaction_damping");
+  g.interaction_rot_stiffness = cfg.get<double>("gains.interaction_rot_stiffness");
+  g.interaction_rot_damping = cfg.get<double>("gains.interaction_rot_damping");
+  g.joint_stiffness = cfg.get<double>("gains.joint_stiffness");
+  g.joint_damping = cfg.get<double>("gains.joint_damping");
+  g.ramp_weight = cfg.get<double>("gains.ramp_weight");
+  g.cop_margin = vec("gains.cop_margin", 2);
+  g.torsional_friction_scale = cfg.get<double>("gains.torsional_friction_scale");
+  return g;
+}
+
 mc::rt::ConfigSchema schema() {
   mc::rt::ConfigSchema s;
+  add_gains(s);
   s.add("feet", std::vector<std::string>{"l_sole", "r_sole"}, "sole frames balancing when no plan runs");
   s.add("foot.friction", 0.7, "mu of the feet when balancing without a plan", 0.0);
+  s.add("foot.min_normal_force", 10.0, "[N] f_z^min of eq. (6) of the feet when balancing without a plan", 0.0);
   s.add("foot.rect_min", std::vector<double>{-0.09, -0.045}, "[m] CoP bounds in the sole frame, eq. (9)");
   s.add("foot.rect_max", std::vector<double>{0.09, 0.045}, "[m]");
   s.add("grasp_target", std::string("handrail"), "scene shape the hands grasp");
@@ -74,6 +121,7 @@ int8_t to_status_mode(mc::ControlMode m) {
 struct Controller {
   Service& svc;
   mc::SupervisorConfig config;
+  mc::BalanceGains gains;
   std::string grasp_target;
   mc::PlausibilityLimits plausible;
   static constexpr int64_t kLastPlanRequest = -1;  // request id of the LAST_PLAN request after a start
@@ -97,7 +145,7 @@ struct Controller {
     if (model && m.content_hash == model_hash) return;
     try {
       auto loaded = std::make_shared<const mc::Model>(mc::load_urdf_string(m.urdf, "ROBOT_MODEL " + m.robot_name));
-      auto sup = std::make_unique<mc::Supervisor>(*loaded, config);
+      auto sup = std::make_unique<mc::Supervisor>(*loaded, config, gains);
       supervisor.reset();  // it refers to the old model
       model = std::move(loaded), supervisor = std::move(sup);
     } catch (const std::exception& e) {
@@ -236,6 +284,8 @@ int run(Service& svc) {
   sc.feet = cfg.get<std::vector<std::string>>("feet");
   if (sc.feet.empty()) throw std::runtime_error("config key 'feet' lists no frame");
   sc.foot_friction = cfg.get<double>("foot.friction");
+  sc.foot_min_normal_force = cfg.get<double>("foot.min_normal_force");
+  c.gains = read_gains(cfg);
   const auto& lo = cfg.get<std::vector<double>>("foot.rect_min");
   const auto& hi = cfg.get<std::vector<double>>("foot.rect_max");
   if (lo.size() != 2 || hi.size() != 2 || lo[0] >= hi[0] || lo[1] >= hi[1])

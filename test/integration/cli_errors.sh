@@ -76,6 +76,22 @@ set -e
 [ "$rc" = 1 ] && grep -q "mode must be realtime or lockstep, not 'slowmo'" "$TMP/sim2.txt" || fail "bad mode: $(cat "$TMP/sim2.txt")"
 pass "bullet_sim start-up errors name the scene entry and the key"
 
+# whole_body_ctrl: balance gains are configuration, checked at start with the key named.
+WHOLE_BODY_CTRL=${WHOLE_BODY_CTRL:?}
+"$WHOLE_BODY_CTRL" --help | grep -q "gains.com_stiffness (a list of numbers, default \[1500, 1500, 3000\])" ||
+  fail "whole_body_ctrl --help does not list the balance gains"
+for bad in "gains: {com_stiffness: [1500, 1500]}" "gains: {hip_damping: [40, -1, 30]}"; do
+  printf '%s\n' "$bad" >"$TMP/wbc.yaml"
+  set +e
+  "$WHOLE_BODY_CTRL" --config "$TMP/wbc.yaml" >"$TMP/wbc.txt" 2>&1
+  rc=$?
+  set -e
+  key=$(echo "$bad" | sed 's/gains: {\([a-z_]*\):.*/\1/')
+  [ "$rc" = 1 ] && grep -q "config key 'gains.$key': 3 numbers >= 0" "$TMP/wbc.txt" ||
+    fail "whole_body_ctrl with '$bad' exited $rc: $(cat "$TMP/wbc.txt")"
+done
+pass "whole_body_ctrl refuses balance gains of the wrong size or sign, naming the key"
+
 # .ci/run is `scripts/mc test`, and fails when the tests fail (here: a filter matching none).
 set +e
 MC_CTEST_ARGS="-R no_such_test_anywhere" bash "$MC_ROOT/.ci/run" >"$TMP/ci.txt" 2>&1

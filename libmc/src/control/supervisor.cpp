@@ -131,10 +131,10 @@ void Supervisor::take_stance(const Configuration& config) {
   for (const auto& f : config_.feet) {
     BalanceReference::Balancing b;
     b.contact.end_effector = f, b.contact.label = f;
-    b.contact.friction = config_.foot_friction, b.contact.min_normal_force = 10;
+    b.contact.friction = config_.foot_friction, b.contact.min_normal_force = config_.foot_min_normal_force;
     b.contact.rect_min = config_.foot_rect_min, b.contact.rect_max = config_.foot_rect_max;
     b.desired = Eigen::VectorXd::Zero(6);
-    b.desired[2] = model_.total_mass * 9.81 / static_cast<double>(config_.feet.size());
+    b.desired[2] = model_.total_mass * model_.gravity.norm() / static_cast<double>(config_.feet.size());
     stance_.balancing.push_back(b);
   }
   has_stance_ = true;
