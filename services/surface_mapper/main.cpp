@@ -277,7 +277,7 @@ class Mapper {
   bool told_multipliers_ = false, told_no_state_ = false;
   double max_speed_, max_turn_rate_;  // [m/s], [rad/s] of the camera; faster is a jump
   mc::BodyClipParams body_clip_;
-  int publish_after_ = 2;  // seen in this many frames before it is published
+  int publish_after_ = 2;                  // seen in this many frames before it is published
   std::vector<mc::RenderPrimitive> body_;  // the robot's links at the image's state, unpadded
 };
 
@@ -476,11 +476,13 @@ int main(int argc, char** argv) {
           const Worker::Stats s = worker.stats();
           if (svc.state() != Service::State::kOk || s.processed == 0) return;
           char line[256];
-          std::snprintf(
-              line, sizeof line, "%lld frames, %lld dropped; last: %d surfaces seen, %d mapped, %s, %.1f ms",
-              static_cast<long long>(s.processed), static_cast<long long>(s.dropped), s.observed, s.map_size,
-              s.aligned ? ("aligned in " + std::to_string(s.observed_directions) + " of " + std::to_string(s.directions)).c_str() : "pose trusted",
-              s.last_ms);
+          std::snprintf(line, sizeof line, "%lld frames, %lld dropped; last: %d surfaces seen, %d mapped, %s, %.1f ms",
+                        static_cast<long long>(s.processed), static_cast<long long>(s.dropped), s.observed, s.map_size,
+                        s.aligned ? ("aligned in " + std::to_string(s.observed_directions) + " of " +
+                                     std::to_string(s.directions))
+                                        .c_str()
+                                  : "pose trusted",
+                        s.last_ms);
           svc.set_state(Service::State::kOk, line);
         });
         return svc.run();

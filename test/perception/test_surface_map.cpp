@@ -171,7 +171,8 @@ TEST(SurfaceMap, NormalsOffInEveryFrameDoNotTiltTheMap) {
     for (Surface& s : seen) s.normal = off * s.normal;  // the plane's points stay
     map.update(seen, truth, f);
     // the world's up seen from the true camera and from the map's estimate of it
-    const Vec3 up_true = truth.R.transpose() * Vec3::UnitZ(), up_est = map.world_T_camera().R.transpose() * Vec3::UnitZ();
+    const Vec3 up_true = truth.R.transpose() * Vec3::UnitZ(),
+               up_est = map.world_T_camera().R.transpose() * Vec3::UnitZ();
     worst_tilt = std::max(worst_tilt, std::asin(std::min(1.0, up_true.cross(up_est).norm())));
   }
   EXPECT_LT(worst_tilt, 1e-9) << "the camera's tilt is the odometry's";

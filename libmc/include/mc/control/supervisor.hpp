@@ -36,7 +36,7 @@ enum class ControlMode : int8_t { kIdle, kBalancing, kFollowing, kHold, kDamping
 struct SupervisorConfig {
   std::vector<std::string> feet{"l_sole", "r_sole"};  // balancing without a plan
   double foot_friction = 0.7;
-  double foot_min_normal_force = 10;  // f_z^min of eq. (6) [N]
+  double foot_min_normal_force = 10;                                         // f_z^min of eq. (6) [N]
   Eigen::Vector2d foot_rect_min{-0.09, -0.045}, foot_rect_max{0.09, 0.045};  // eq. (9) [m]
   double max_state_age = 0.005;                                              // [s]
   double max_outage = 0.1;                                                   // [s]
