@@ -172,6 +172,10 @@ class Mapper {
     try {
       segmenter_.segment(cam, depth_.data(), m.depth_unit, world_T_camera.R.transpose() * mc::Vec3::UnitZ(), mult,
                          surfaces_);
+      // a surface the robot hides in part is not seen whole (its centroid would pull the alignment)
+      if (self_ran_)
+        mc::mark_occluded_by(self_.silhouette(), cam.width, cam.height, kSilhouetteRadius,
+                             segmenter_.params().occluded_share, surfaces_);
     } catch (const std::exception& e) {
       out.problem = "CAMERA_DEPTH at " + std::to_string(m.utime) + " refused: " + e.what();
       return out;
@@ -200,6 +204,7 @@ class Mapper {
   // The robot's own body out of the image (self_filter.hpp), at the state nearest the image.
   void self_filter(const Job& job, const mc::PinholeCamera& cam, const mc::Pose& world_T_camera, double depth_unit,
                    Output& out) {
+    self_ran_ = false;
     if (!job.model || !job.state) return;
     try {
       if (const std::string err = mc::convert::check_joints(*job.model, *job.state); !err.empty())
@@ -209,6 +214,7 @@ class Mapper {
       self_shapes_.clear();  // robot_primitives appends: this frame's shapes only
       mc::robot_primitives(*job.model, data, 0, self_padding_, self_shapes_);
       self_pixels_ = self_.apply(cam, world_T_camera, self_shapes_, depth_unit, depth_.data());
+      self_ran_ = true;
     } catch (const std::exception& e) {
       out.problem = std::string("self filter off for this frame: ") + e.what();
     }
@@ -260,6 +266,8 @@ class Mapper {
   std::vector<mc::RenderPrimitive> self_shapes_;
   double self_padding_ = 0.03;
   int64_t self_pixels_ = 0;
+  bool self_ran_ = false;                      // this frame's silhouette is the self filter's
+  static constexpr int kSilhouetteRadius = 2;  // [px] a boundary this close to the silhouette runs along it
   mc::SurfaceMap map_;
   mc::ObstacleGrid grid_;
   bool obstacles_;

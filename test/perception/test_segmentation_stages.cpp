@@ -8,6 +8,7 @@
 #include "mc/perception/depth_renderer.hpp"
 #include "mc/perception/depth_sensor_model.hpp"
 #include "mc/perception/segmentation_metrics.hpp"
+#include "mc/perception/self_filter.hpp"
 #include "mc/perception/surface_segmenter.hpp"
 
 namespace mc {
@@ -270,6 +271,52 @@ TEST(Boundary, OfABlockTopIsItsRectangle) {
   EXPECT_GT(turn, 0) << "counter-clockwise seen from above";
   EXPECT_NEAR(top->area, 0.12, 0.006);
   EXPECT_NEAR((f.pose * top->centroid - Vec3(1.1, 0.05, 0.1)).norm(), 0.0, 0.005);
+}
+
+// The block top of the test above with a post in front of it, between it and the camera: the top
+// is still found, but its boundary runs along the nearer post, so it is not seen whole; without
+// the post, and for the ground around it, nothing is hidden by a nearer surface.
+TEST(Boundary, ASurfaceBehindANearerOneIsOccludedAndTheWholeOneIsNot) {
+  const auto block = box(Vec3(1.1, 0.05, 0.05), Vec3(0.4, 0.3, 0.1), 1);
+  const auto post = box(Vec3(0.75, 0.17, 0.4), Vec3(0.04, 0.04, 0.8), 2);  // before the block, over its left part
+  for (const bool with_post : {false, true}) {
+    std::vector<RenderPrimitive> prims{kGround, block};
+    if (with_post) prims.push_back(post);
+    const Frame f = render(prims, head_camera(1.0), true);
+    SurfaceSegmenter seg;
+    std::vector<Surface> s;
+    seg.segment(f.cam, f.depth.data(), 0.001, f.up(), nullptr, s);
+    const Surface* top = nullptr;
+    for (const Surface& x : s)
+      if ((f.pose * x.centroid).z() > 0.05 && (f.pose * x.centroid).z() < 0.2) top = &x;  // not the post's top
+    ASSERT_NE(top, nullptr) << (with_post ? "with" : "without") << " the post";
+    EXPECT_FALSE(top->touches_image_border);
+    EXPECT_EQ(top->occluded, with_post);
+    EXPECT_EQ(top->whole(), !with_post);
+  }
+}
+
+// The robot's silhouette: a surface whose boundary runs along it is partly hidden by the robot.
+TEST(Boundary, ASurfaceAlongTheRobotsSilhouetteIsOccluded) {
+  const auto block = box(Vec3(1.1, 0.05, 0.05), Vec3(0.4, 0.3, 0.1), 1);
+  const Frame f = render({kGround, block}, head_camera(1.0), true);
+  SurfaceSegmenter seg;
+  std::vector<Surface> s;
+  seg.segment(f.cam, f.depth.data(), 0.001, f.up(), nullptr, s);
+  ASSERT_FALSE(s.empty());
+  const int w = f.cam.width, h = f.cam.height;
+  std::vector<uint8_t> silhouette(static_cast<size_t>(w) * h, 0);
+  std::vector<Surface> untouched = s;
+  mark_occluded_by(silhouette, w, h, 2, 0.05, untouched);
+  for (const Surface& x : untouched) EXPECT_FALSE(x.occluded) << "an empty silhouette hides nothing";
+  // the silhouette over a fifth of the first surface's boundary pixels
+  Surface& first = s.front();
+  for (size_t k = 0; k < first.boundary_pixels.size() / 5; ++k) {
+    const uint32_t px = first.boundary_pixels[k];
+    silhouette[static_cast<size_t>(px >> 16) * w + (px & 0xffff)] = 1;
+  }
+  mark_occluded_by(silhouette, w, h, 2, 0.05, s);
+  EXPECT_TRUE(s.front().occluded);
 }
 
 TEST(SurfaceSegmenter, RefusesBadInputWithTheReason) {

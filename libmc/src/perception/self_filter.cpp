@@ -6,6 +6,7 @@ namespace mc {
 
 int SelfFilter::apply(const PinholeCamera& cam, const Pose& world_T_optical, const std::vector<RenderPrimitive>& robot,
                       double depth_unit, uint16_t* depth) {
+  removed_.clear();
   if (robot.empty()) return 0;
   renderer_.render(cam, world_T_optical, robot, view_);
   const int w = cam.width, h = cam.height;
@@ -31,6 +32,7 @@ int SelfFilter::apply(const PinholeCamera& cam, const Pose& world_T_optical, con
         for (int k = std::max(0, u - r); k <= std::min(w - 1, u + r); ++k) g[k] = 1;
   }
   int removed = 0;
+  removed_.assign(n, 0);
   for (int v = 0; v < h; ++v) {
     const int k0 = std::max(0, v - r), k1 = std::min(h - 1, v + r);
     uint16_t* d = depth + static_cast<size_t>(v) * w;
@@ -38,11 +40,29 @@ int SelfFilter::apply(const PinholeCamera& cam, const Pose& world_T_optical, con
       bool near = false;  // a grown pixel within r rows of this one, in its column
       for (int k = k0; k <= k1 && !near; ++k) near = grown_[static_cast<size_t>(k) * w + u] != 0;
       if (!near) continue;
+      removed_[static_cast<size_t>(v) * w + u] = 1;
       removed += d[u] != 0;
       d[u] = 0;
     }
   }
   return removed;
+}
+
+void mark_occluded_by(const std::vector<uint8_t>& silhouette, int width, int height, int radius, double share,
+                      std::vector<Surface>& surfaces) {
+  if (silhouette.size() != static_cast<size_t>(width) * height) return;
+  for (Surface& s : surfaces) {
+    size_t along = 0;
+    for (const uint32_t px : s.boundary_pixels) {
+      const int u = static_cast<int>(px & 0xffff), v = static_cast<int>(px >> 16);
+      bool near = false;
+      for (int y = std::max(0, v - radius); y <= std::min(height - 1, v + radius) && !near; ++y)
+        for (int x = std::max(0, u - radius); x <= std::min(width - 1, u + radius) && !near; ++x)
+          near = silhouette[static_cast<size_t>(y) * width + x] != 0;
+      along += near;
+    }
+    if (static_cast<double>(along) > share * static_cast<double>(s.boundary_pixels.size())) s.occluded = true;
+  }
 }
 
 }  // namespace mc

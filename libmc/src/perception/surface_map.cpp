@@ -215,7 +215,7 @@ MapUpdate SurfaceMap::update(const std::vector<Surface>& surfaces, const Pose& w
     o.centroid = s.centroid;
     o.normal = s.normal;
     o.points = s.boundary_points;
-    o.complete = !s.touches_image_border;
+    o.complete = s.whole();
     o.area = s.area;
     o.radius = radius(o.points, o.centroid);
     cam_obs.push_back(std::move(o));

@@ -36,6 +36,8 @@ std::string SegmentationParams::check() const {
     e << "boundary_angle must be in (0, pi/2)";
   else if (!(polygon_tolerance > 0 && polygon_tolerance < 1))
     e << "polygon_tolerance must be in (0, 1) m";
+  else if (!(occluded_share >= 0 && occluded_share <= 1) || occluded_search < 1 || !(occluded_depth > 0))
+    e << "occluded_share must be in [0, 1], occluded_search >= 1 and occluded_depth > 0";
   return e.str();
 }
 

@@ -80,6 +80,11 @@ struct SegmentationParams {
   double boundary_a = 0.006, boundary_b = 0.006;  // [m], [1/m]
   double boundary_angle = 0.5;                    // [rad]
   double polygon_tolerance = 0.008;               // [m]
+  // A surface is occluded when more than occluded_share of its contour pixels have, within
+  // occluded_search pixels beyond them, a return on another region nearer by occluded_depth.
+  double occluded_share = 0.05;
+  int occluded_search = 6;       // [px]
+  double occluded_depth = 0.05;  // [m]: far beyond the depth noise; a riser above a tread's back edge is not
   std::string check() const;
 };
 
@@ -94,6 +99,11 @@ struct Surface {
   int members = 0;                        // pixels
   int label = 0;                          // in the final label image
   bool touches_image_border = false;      // partly outside the field of view
+  // Partly hidden: a share of its boundary runs along a nearer surface (the nose of the step above
+  // it) or the robot's silhouette (mark_occluded_by, self_filter.hpp). Its centroid is not the
+  // surface's, as at the image border.
+  bool occluded = false;
+  bool whole() const { return !touches_image_border && !occluded; }
 };
 
 // 1.

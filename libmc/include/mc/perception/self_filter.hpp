@@ -10,6 +10,7 @@
 #include <vector>
 
 #include "mc/perception/depth_renderer.hpp"
+#include "mc/perception/segmentation.hpp"
 
 namespace mc {
 
@@ -25,12 +26,19 @@ class SelfFilter {
   // number of returns removed.
   int apply(const PinholeCamera& camera, const Pose& world_T_optical, const std::vector<RenderPrimitive>& robot,
             double depth_unit, uint16_t* depth);
+  // The pixels the last apply() took out (1), width x height; empty when the robot was not in view.
+  const std::vector<uint8_t>& silhouette() const { return removed_; }
 
  private:
   SelfFilterParams params_;
   DepthRenderer renderer_;
   DepthView view_;
-  std::vector<uint8_t> mask_, grown_;
+  std::vector<uint8_t> mask_, grown_, removed_;
 };
+
+// Surfaces whose boundary runs along the robot's silhouette for more than `share` of its pixels
+// (within `radius` pixels) are partly hidden by the robot: marked occluded (segmentation.hpp).
+void mark_occluded_by(const std::vector<uint8_t>& silhouette, int width, int height, int radius, double share,
+                      std::vector<Surface>& surfaces);
 
 }  // namespace mc
