@@ -10,6 +10,8 @@
 #               surfaces (the handrail from the scene as a known affordance), whole_body_ctrl and
 #               the mission, given the goal stance of the scene's task file (on the landing) that
 #               the robot has not seen yet. Not yet reliable (issue 16).
+#   --scene NAME  with --e2e: config/scenes/NAME.yaml instead, the goal stance and the hand holds
+#               from config/tasks/NAME.yaml (stairs_paper_approach: the paper's stairs 1 m ahead)
 #   --lockstep  the simulator steps once per controller command, as fast as the machine allows
 #               (for a machine too slow for real time; bullet_sim says so on MC_STATUS)
 # With --lockstep, MC_DEMO_SIM_CONFIG and MC_DEMO_CAMERA_CONFIG may name other bullet_sim and
@@ -23,19 +25,41 @@ LOGS=${MC_LOG_DIR:-$ROOT/logs}
 OUT=${MC_DEMO_OUT:-$ROOT/out/demo}
 mkdir -p "$OUT" "$LOGS"
 
-scripted=1 lockstep=0
-for arg in "$@"; do
-  case "$arg" in
+scripted=1 lockstep=0 scene=""
+while [ $# -gt 0 ]; do
+  case "$1" in
     --lockstep) lockstep=1 ;;
     --e2e) scripted=0 ;;
-    *) echo "mc: error: demo: unknown option $arg (--lockstep, --e2e)" >&2; exit 2 ;;
+    --scene)
+      [ $# -ge 2 ] || { echo "mc: error: demo: --scene needs a name (config/scenes/NAME.yaml)" >&2; exit 2; }
+      scene=$2
+      shift ;;
+    *) echo "mc: error: demo: unknown option $1 (--lockstep, --e2e, --scene NAME)" >&2; exit 2 ;;
   esac
+  shift
 done
 if [ "$scripted" = 1 ]; then profile=demo sim_config=bullet_sim.yaml; else profile=e2e sim_config=bullet_sim_approach.yaml; fi
+STATE=${MC_STATE_DIR:-$ROOT/.mc}
+mkdir -p "$STATE"
+sim_default=$ROOT/config/services/$sim_config
+if [ -n "$scene" ]; then
+  # another scene for the end-to-end demo: its task file gives the goal stance and the hand holds
+  [ "$scripted" = 0 ] || { echo "mc: error: demo: --scene goes with --e2e" >&2; exit 2; }
+  [ -f "$ROOT/config/scenes/$scene.yaml" ] || { echo "mc: error: demo: no scene config/scenes/$scene.yaml" >&2; exit 2; }
+  [ -f "$ROOT/config/tasks/$scene.yaml" ] ||
+    { echo "mc: error: demo: no task file config/tasks/$scene.yaml (the goal stance and the hand holds)" >&2; exit 2; }
+  sim_default=$STATE/bullet_sim_$scene.yaml
+  sed "s|^scene: .*|scene: $ROOT/config/scenes/$scene.yaml|; s|\.\./|$ROOT/config/|g" "$ROOT/config/services/$sim_config" \
+    >"$sim_default"
+  if [ "$lockstep" = 0 ]; then
+    sed "s|config/services/$sim_config|$sim_default|" "$ROOT/config/launch/$profile.yaml" >"$STATE/${profile}_$scene.yaml"
+    profile="$STATE/${profile}_$scene.yaml"
+  fi
+else
+  scene=$(sed -n 's|^scene: \.\./scenes/\(.*\)\.yaml.*|\1|p' "$sim_default")
+fi
 if [ "$lockstep" = 1 ]; then
-  STATE=${MC_STATE_DIR:-$ROOT/.mc}
-  mkdir -p "$STATE"
-  sim_source=${MC_DEMO_SIM_CONFIG:-$ROOT/config/services/$sim_config}
+  sim_source=${MC_DEMO_SIM_CONFIG:-$sim_default}
   sed "s|^mode: .*|mode: lockstep|; s|\.\./|$ROOT/config/|g" "$sim_source" >"$STATE/${profile}_sim_lockstep.yaml"
   sed "s|config/services/$sim_config|$STATE/${profile}_sim_lockstep.yaml|" "$ROOT/config/launch/$profile.yaml" >"$STATE/${profile}_lockstep.yaml"
   [ -z "${MC_DEMO_CAMERA_CONFIG:-}" ] || sed -i "s|config/services/camera_sim.yaml|$MC_DEMO_CAMERA_CONFIG|" "$STATE/${profile}_lockstep.yaml"
@@ -52,7 +76,6 @@ sleep 2
 sleep 1
 if [ "$scripted" = 0 ]; then
   # the goal stance of the scene's task file
-  scene=$(sed -n 's|^scene: \.\./scenes/\(.*\)\.yaml.*|\1|p' "$ROOT/config/services/$sim_config")
   goal=$(python3 -c "import yaml,sys; g=yaml.safe_load(open(sys.argv[1]))['goal']; p=g['position']; print(f\"{p[0]},{p[1]},{p[2]},{g.get('yaw',0)}\")" "$ROOT/config/tasks/$scene.yaml")
   echo "mc: the goal: a stance at $goal (x, y, z, yaw) on $scene; the robot has not seen it yet"
   "$BUILD/services/tools/mc_tool" go --goal "$goal" --timeout "${MC_DEMO_TIMEOUT:-1800}" | tee "$OUT/mission.txt" ||

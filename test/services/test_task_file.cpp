@@ -27,6 +27,24 @@ TEST(TaskFile, ShippedTasksLoad) {
   }
 }
 
+// The end-to-end demo's tasks: a goal stance on the top of the stairs of their scene, a hand
+// hold on its rail, no footsteps (step_planner makes them).
+TEST(TaskFile, ShippedEndToEndTasksHaveAGoalOnTheirScenesTopStep) {
+  const struct {
+    const char* name;
+    double top;  // [m] height of the scene's highest tread
+  } tasks[] = {{"stairs_building_approach", 0.6}, {"stairs_paper_approach", 0.15}};
+  for (const auto& e : tasks) {
+    const Task t = load_task(std::string(MC_CONFIG_DIR) + "/tasks/" + e.name + ".yaml");
+    EXPECT_EQ(t.scene, e.name);
+    EXPECT_TRUE(t.footsteps.empty()) << e.name;
+    ASSERT_TRUE(t.has_goal) << e.name;
+    EXPECT_NEAR(t.goal_position.z(), e.top, 1e-9) << e.name;
+    ASSERT_EQ(t.hands.size(), 1u) << e.name;
+    EXPECT_EQ(t.hands[0].along, "handrail") << e.name;
+  }
+}
+
 TEST(TaskFile, BadEntriesNameFileAndEntry) {
   const std::string ok_step = "footsteps: [{foot: left, position: [0, 0, 0]}]\n";
   EXPECT_NE(error_of("scene: s\nfootsteps: [{foot: middle, position: [0, 0, 0]}]")
