@@ -60,6 +60,13 @@ Frame render(const std::vector<RenderPrimitive>& prims, const Pose& pose, bool n
 
 const RenderPrimitive kGround = box(Vec3(0, 0, -0.05), Vec3(20, 20, 0.1), 0);
 
+// The surfaces the default segmenter finds in a frame.
+std::vector<Surface> segmented(const Frame& f) {
+  std::vector<Surface> s;
+  SurfaceSegmenter().segment(f.cam, f.depth.data(), f.unit, f.up(), nullptr, s);
+  return s;
+}
+
 // The defaults (normals of the analysis image, half the resolution) and the paper's full
 // resolution (its 7 x 7 box, offset 3).
 SegmentationParams full_resolution() {
@@ -283,9 +290,7 @@ TEST(Boundary, ASurfaceBehindANearerOneIsOccludedAndTheWholeOneIsNot) {
     std::vector<RenderPrimitive> prims{kGround, block};
     if (with_post) prims.push_back(post);
     const Frame f = render(prims, head_camera(1.0), true);
-    SurfaceSegmenter seg;
-    std::vector<Surface> s;
-    seg.segment(f.cam, f.depth.data(), 0.001, f.up(), nullptr, s);
+    const std::vector<Surface> s = segmented(f);
     const Surface* top = nullptr;
     for (const Surface& x : s)
       if ((f.pose * x.centroid).z() > 0.05 && (f.pose * x.centroid).z() < 0.2) top = &x;  // not the post's top
@@ -300,9 +305,7 @@ TEST(Boundary, ASurfaceBehindANearerOneIsOccludedAndTheWholeOneIsNot) {
 TEST(Boundary, ASurfaceAlongTheRobotsSilhouetteIsOccluded) {
   const auto block = box(Vec3(1.1, 0.05, 0.05), Vec3(0.4, 0.3, 0.1), 1);
   const Frame f = render({kGround, block}, head_camera(1.0), true);
-  SurfaceSegmenter seg;
-  std::vector<Surface> s;
-  seg.segment(f.cam, f.depth.data(), 0.001, f.up(), nullptr, s);
+  std::vector<Surface> s = segmented(f);
   ASSERT_FALSE(s.empty());
   const int w = f.cam.width, h = f.cam.height;
   std::vector<uint8_t> silhouette(static_cast<size_t>(w) * h, 0);
