@@ -243,7 +243,22 @@ struct Mission {
     subgoals.clear();
     next_subgoal = 0;
     goal_failure.clear();
+    const std::vector<mc::SurfaceSummary> seen = surfaces();
+    if (!mc::goal_on_map(seen, g.p, tol)) {  // walk towards it over what is seen (subgoal.hpp)
+      goal_failure = "the goal is on no perceived surface yet";
+      subgoals = mc::subgoals_toward(seen, mid, g, subgoal_options);
+      if (subgoals.empty()) return fail(goal_failure + ", and no perceived surface is nearer it");
+      next_subgoal = 1;
+      return request_steps(subgoals.front().stance, subgoal_tolerance);
+    }
     request_steps(g, tol);
+  }
+
+  std::vector<mc::SurfaceSummary> surfaces() const {
+    std::vector<mc::SurfaceSummary> s;
+    for (const mc::MapSurface& m : mc::convert::from_msg(map->get()))
+      s.push_back({m.id, m.centroid, m.normal, m.area, m.boundary});
+    return s;
   }
 
   void on_footstep_plan(const mc::footstep_plan_t& p) {
@@ -260,10 +275,7 @@ struct Mission {
         goal_failure = p.message;
         mc::Pose l, r;
         if (!stance(l, r)) return fail("no state");
-        std::vector<mc::SurfaceSummary> s;
-        for (const mc::MapSurface& m : mc::convert::from_msg(map->get()))
-          s.push_back({m.id, m.centroid, m.normal, m.area, m.boundary});
-        subgoals = mc::subgoals_toward(s, 0.5 * (l.p + r.p), mc::convert::to_pose(goal.goal), subgoal_options);
+        subgoals = mc::subgoals_toward(surfaces(), 0.5 * (l.p + r.p), mc::convert::to_pose(goal.goal), subgoal_options);
       }
       if (next_subgoal >= subgoals.size())
         return fail("no footstep path to the goal (" + goal_failure + ") nor to any of the " +

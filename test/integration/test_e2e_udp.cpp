@@ -243,10 +243,13 @@ TEST(EndToEndUdp, SeesTheStepPlansItsFootstepsOnTheMapStandsOnItAndReplaysIdenti
   EXPECT_LT((0.5 * (left + right) - mc::Vec3(0.45, 0, 0.05)).head<2>().norm(), 0.12 + 1e-9);
 
   // A goal 1 m above the step, on no perceived surface and with none nearer it: FAILED with the
-  // reason, the robot balanced where it is.
+  // reason before any footstep search (which would search the whole floor), the robot balanced
+  // where it is.
   const mc::mission_status_t far = p.go(2, 0.45, 1.05, 120);
   EXPECT_EQ(far.state, mc::mission_status_t::FAILED);
-  EXPECT_NE(far.message.find("no footstep path to the goal"), std::string::npos) << far.message;
+  EXPECT_NE(far.message.find("the goal is on no perceived surface yet, and no perceived surface is nearer it"),
+            std::string::npos)
+      << far.message;
   EXPECT_NE(far.message.find("holds its stance"), std::string::npos) << far.message;
   p.client.listen(1.0);
   mc::Vec3 left2, right2;
@@ -257,13 +260,13 @@ TEST(EndToEndUdp, SeesTheStepPlansItsFootstepsOnTheMapStandsOnItAndReplaysIdenti
 
   // Each service again, alone, fed the recording's inputs on its clock: what it publishes is
   // what it published, byte for byte (planning times aside). The least each must have published
-  // for the check to prove something: both footstep plans, a contact plan, the mission's
+  // for the check to prove something: the footstep plan, a contact plan, the mission's
   // statuses, the maps of the walk. (whole_body_ctrl's check is tools.replay_check's, which
   // records again when lcm-logger lost a state early. A map whose image's state the recording
   // lost is inconclusive from there: the replay's self filter reads another state.)
   p.stop();
   const std::vector<std::pair<std::string, int64_t>> services = {
-      {"step_planner", 2}, {"contact_planner", 1}, {"mission", 10}, {"surface_mapper", 50}};
+      {"step_planner", 1}, {"contact_planner", 1}, {"mission", 10}, {"surface_mapper", 50}};
   for (const auto& [service, least] : services) {
     const ReplayCheck c = replay_check(p.log_path, service, p.configs.at(service));
     // identical (0), or identical up to an input lcm-logger lost (2, inconclusive) after enough

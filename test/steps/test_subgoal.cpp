@@ -106,3 +106,26 @@ TEST(Subgoal, NoPolygonMeansTheCentroid) {
 
 }  // namespace
 }  // namespace mc
+
+namespace mc {
+namespace {
+
+// The paper's stairs seen in part: the ground and treads 1 and 2, not tread 3 where the goal is.
+TEST(Subgoal, AGoalIsOnTheMapOnlyOnASurfaceAtItsHeight) {
+  const std::vector<SurfaceSummary> seen = {rectangle(1, -2, 0.25, -2, 2, 0.0),
+                                            rectangle(2, 0.25, 0.47, -0.35, 0.35, 0.05),
+                                            rectangle(3, 0.47, 0.69, -0.35, 0.35, 0.10)};
+  const double tol = 0.04;
+  EXPECT_FALSE(goal_on_map(seen, Vec3(0.80, 0, 0.15), tol)) << "tread 3 is not seen yet";
+  EXPECT_TRUE(goal_on_map(seen, Vec3(0.58, 0, 0.10), tol)) << "on tread 2";
+  EXPECT_FALSE(goal_on_map(seen, Vec3(0.58, 0, 0.16), tol)) << "above tread 2 by more than the tolerance";
+  EXPECT_TRUE(goal_on_map(seen, Vec3(0.71, 0, 0.10), tol)) << "2 cm beyond tread 2's edge, within the tolerance";
+  EXPECT_FALSE(goal_on_map(seen, Vec3(0.75, 0, 0.10), tol)) << "6 cm beyond it";
+  std::vector<SurfaceSummary> with_tread_3 = seen;
+  with_tread_3.push_back(rectangle(4, 0.69, 0.91, -0.35, 0.35, 0.15));
+  EXPECT_TRUE(goal_on_map(with_tread_3, Vec3(0.80, 0, 0.15), tol));
+  EXPECT_FALSE(goal_on_map({}, Vec3(0.80, 0, 0.15), tol)) << "an empty map holds nothing";
+}
+
+}  // namespace
+}  // namespace mc

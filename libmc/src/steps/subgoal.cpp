@@ -35,6 +35,20 @@ double clearance(const std::vector<Vec2>& poly, const Vec2& p) {
 
 }  // namespace
 
+bool goal_on_map(const std::vector<SurfaceSummary>& surfaces, const Vec3& goal, double tolerance) {
+  const Vec2 g = goal.head<2>();
+  for (const SurfaceSummary& s : surfaces) {
+    if (s.boundary.size() < 3 || !(s.normal.z() > 1e-3)) continue;
+    std::vector<Vec2> poly;
+    for (const Vec3& b : s.boundary) poly.push_back(b.head<2>());
+    if (!inside(poly, g) && clearance(poly, g) > tolerance) continue;
+    // the surface's plane under the goal
+    const double z = s.centroid.z() - s.normal.head<2>().dot(g - s.centroid.head<2>()) / s.normal.z();
+    if (std::fabs(z - goal.z()) <= tolerance) return true;
+  }
+  return false;
+}
+
 Vec3 stance_point_on(const SurfaceSummary& s, const Vec3& from, const Vec3& to, double margin) {
   if (s.boundary.size() < 3 || !(std::fabs(s.normal.z()) > 1e-3)) return s.centroid;
   std::vector<Vec2> poly;

@@ -44,6 +44,11 @@ struct Subgoal {
 std::vector<Subgoal> subgoals_toward(const std::vector<SurfaceSummary>& surfaces, const Vec3& stance, const Pose& goal,
                                      const SubgoalOptions& options = {});
 
+// Does a perceived surface hold the goal: its plane within `tolerance` of the goal's height, the
+// goal's position inside its boundary or within `tolerance` of it? A footstep search to a goal no
+// surface holds searches every stance the map allows before it says no (minutes on a large floor).
+bool goal_on_map(const std::vector<SurfaceSummary>& surfaces, const Vec3& goal, double tolerance);
+
 // The point of one surface a stance on the way from `from` to `to` is placed at (see above),
 // on the surface's plane; the centroid when the boundary is not a polygon.
 Vec3 stance_point_on(const SurfaceSummary& surface, const Vec3& from, const Vec3& to, double stance_margin);
