@@ -66,7 +66,7 @@ find_library(OPENCV_IMGPROC_LIBRARY opencv_imgproc REQUIRED)
 add_library(mc_perception src/perception/camera.cpp src/perception/depth_renderer.cpp
   src/perception/depth_sensor_model.cpp src/perception/depth_multipliers.cpp src/perception/robot_primitives.cpp
   src/perception/point_cloud.cpp src/perception/normals.cpp src/perception/flood_fill.cpp
-  src/perception/region_growing.cpp src/perception/surface_boundary.cpp src/perception/surface_segmenter.cpp
+  src/perception/region_growing.cpp src/perception/region_merging.cpp src/perception/surface_boundary.cpp src/perception/surface_segmenter.cpp
   src/perception/segmentation_metrics.cpp src/perception/surface_map.cpp
   src/perception/map_alignment.cpp src/perception/obstacle_grid.cpp
   src/perception/depth_calibration.cpp src/perception/self_filter.cpp src/perception/body_free_space.cpp)

@@ -252,6 +252,62 @@ TEST(RegionGrowing, MeasuringTheAnalysisImagesRunsGivesTheSameClusters) {
   }
 }
 
+// Step 5b on a label image with analytic planes: a 40 x 20 image, cluster 1 in the left half,
+// cluster 2 in the right (columns from `split`), both facing the camera 1.5 m away.
+struct TwoPieces {
+  Image<int32_t> labels;
+  std::vector<Cluster> clusters;
+  TwoPieces(int split, const Plane& right_plane) {
+    labels.resize(40, 20);
+    for (int v = 0; v < 20; ++v)
+      for (int u = 0; u < 40; ++u) labels(u, v) = u < 20 ? 1 : u >= split ? 2 : 0;
+    clusters = {piece(1, 0, 19, Plane{Vec3(0, 0, -1), -1.5}), piece(2, split, 39, right_plane)};
+  }
+  static Cluster piece(int label, int u0, int u1, const Plane& plane) {
+    Cluster c;
+    c.label = label, c.plane = plane, c.u0 = u0, c.u1 = u1, c.v0 = 0, c.v1 = 19;
+    c.count = (u1 - u0 + 1) * 20;
+    // a centroid on its plane, beside the image's centre: 0.2 m to the side
+    const Vec3 at(label == 1 ? -0.2 : 0.2, 0, 1.5);
+    const Vec3 on = at - (plane.n.dot(at) - plane.d) * plane.n;
+    c.weight = c.count, c.sum = c.weight * on;
+    return c;
+  }
+};
+
+TEST(RegionMerging, TouchingPiecesOfOnePlaneBecomeOneCluster) {
+  TwoPieces t(20, Plane{Vec3(0, 0, -1), -1.5});
+  const SegmentationParams p;
+  EXPECT_EQ(merge_coplanar_clusters(t.clusters, p, t.labels), 1);
+  ASSERT_EQ(t.clusters.size(), 1u);
+  EXPECT_EQ(t.clusters[0].label, 1);
+  EXPECT_EQ(t.clusters[0].count, 800);
+  EXPECT_EQ(t.clusters[0].u1, 39);
+  for (int32_t l : t.labels.data) EXPECT_EQ(l, 1);
+  EXPECT_NEAR((t.clusters[0].sum / t.clusters[0].weight - Vec3(0, 0, 1.5)).norm(), 0.0, 1e-12);
+  EXPECT_NEAR(t.clusters[0].plane.n.dot(Vec3(0, 0, -1)), 1.0, 1e-12);
+}
+
+TEST(RegionMerging, KeepsApartAnotherPlaneOrAPieceThatDoesNotTouch) {
+  const SegmentationParams p;
+  // 3 cm behind: a step's tread and the one beyond it (more than grow_max away)
+  TwoPieces behind(20, Plane{Vec3(0, 0, -1), -1.53});
+  // tilted by 1.5 merge_angle about the image's vertical axis through the image's centre: each
+  // centroid within the tolerance of the other's plane (0.2 m x 0.075 = 15 mm of 19.5), the
+  // normals not within merge_angle
+  const double a = 1.5 * p.merge_angle;
+  const Vec3 n(-std::sin(a), 0, -std::cos(a));
+  TwoPieces tilted(20, Plane{n, n.dot(Vec3(0, 0, 1.5))});
+  // the same plane, but a column of unlabelled pixels between them
+  TwoPieces apart(21, Plane{Vec3(0, 0, -1), -1.5});
+  for (TwoPieces* t : {&behind, &tilted, &apart}) {
+    const Image<int32_t> before = t->labels;
+    EXPECT_EQ(merge_coplanar_clusters(t->clusters, p, t->labels), 0);
+    EXPECT_EQ(t->clusters.size(), 2u);
+    EXPECT_EQ(t->labels.data, before.data);
+  }
+}
+
 TEST(Boundary, OfABlockTopIsItsRectangle) {
   // A 0.4 x 0.3 m block top 0.1 m high, 1.1 m ahead, well inside the view.
   const auto block = box(Vec3(1.1, 0.05, 0.05), Vec3(0.4, 0.3, 0.1), 1);

@@ -30,6 +30,8 @@ std::string SegmentationParams::check() const {
     e << "max_tilt " << max_tilt << " rad must be in (0, pi/2)";
   else if (!(grow_a >= 0) || !(grow_b >= 0) || !(grow_max > 0))
     e << "grow_a, grow_b must be >= 0 and grow_max > 0";
+  else if (!(merge_angle >= 0 && merge_angle < 1.6))
+    e << "merge_angle must be in [0, pi/2)";
   else if (!(boundary_a >= 0) || !(boundary_b >= 0))
     e << "boundary_a and boundary_b must be >= 0";
   else if (!(boundary_angle > 0 && boundary_angle < 1.6))
@@ -103,9 +105,10 @@ void SurfaceSegmenter::segment(const PinholeCamera& cam, const uint16_t* depth, 
   }
   if (scale == 1) labels_ = flood_labels_;
   lap(times_.flood);
-  const std::vector<Cluster> grown =
+  std::vector<Cluster> grown =
       scale == 1 ? grow_regions(cloud_, normals_, clusters_, params_, up, labels_)
                  : grow_regions(cloud_, normals_, clusters_, params_, up, flood_labels_, scale, labels_);  // 5.
+  merge_coplanar_clusters(grown, params_, labels_);                                                        // 5b.
   lap(times_.grow);
   extract_surfaces(cam, cloud_, normals_, labels_, grown, params_, surfaces);  // 6.
   lap(times_.boundary);

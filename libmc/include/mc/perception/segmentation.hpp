@@ -8,6 +8,7 @@
 //      clusters_of_interest  flood_fill.cpp          >= 1 % of the image, normal near gravity
 //      upsample_labels       flood_fill.cpp          the analysis labels to the depth image's pixels
 //   5. grow_regions          region_growing.cpp      by distance to each cluster's plane
+//  5b. merge_coplanar_clusters region_merging.cpp    touching pieces of one plane are one
 //   6. extract_surfaces      surface_boundary.cpp    boundary pixels, polygon, centroid, area
 // SurfaceSegmenter (surface_segmenter.hpp) runs them with its own workspace. By default the
 // normals and the flood fill, which only decide which pixels belong together, see the image
@@ -72,6 +73,9 @@ struct SegmentationParams {
   // Region growing (step 5): within min(grow_a + grow_b z^2, grow_max) of the cluster's
   // least-squares plane.
   double grow_a = 0.006, grow_b = 0.006, grow_max = 0.03;
+  // Step 5b: clusters that touch and whose normals are within merge_angle, each centroid within
+  // the growing tolerance of the other's plane, are one surface (a tread Alg. 1 cut in two).
+  double merge_angle = 0.05;  // [rad]
   // Boundary (step 6): a boundary pixel sees the plane when its depth is within boundary_a +
   // boundary_b z^2 of where its ray meets the plane and it has no normal at more than
   // boundary_angle from the plane's; its point is then that intersection (exact up to the pixel).
@@ -157,6 +161,10 @@ std::vector<Cluster> grow_regions(const OrganizedCloud& cloud, const NormalImage
 std::vector<Cluster> grow_regions(const OrganizedCloud& cloud, const NormalImage& normals,
                                   const std::vector<int>& clusters, const SegmentationParams& params, const Vec3& up,
                                   const Image<int32_t>& coarse, int scale, Image<int32_t>& labels);
+// 5b. Clusters that touch in the image and lie on one plane (normals within merge_angle, each
+// centroid within the growing tolerance of the other's plane) become one, under the lower
+// label; returns how many merged away (region_merging.cpp).
+int merge_coplanar_clusters(std::vector<Cluster>& clusters, const SegmentationParams& params, Image<int32_t>& labels);
 // 6.
 void extract_surfaces(const PinholeCamera& camera, const OrganizedCloud& cloud, const NormalImage& normals,
                       const Image<int32_t>& labels, const std::vector<Cluster>& clusters,
