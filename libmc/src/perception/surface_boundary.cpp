@@ -49,20 +49,23 @@ Vec3 boundary_point(const PinholeCamera& cam, const OrganizedCloud& cloud, const
   return x - (pl.n.dot(x) - pl.d) * pl.n;
 }
 
-// Does the first return beyond contour pixel (u, v), in any of the 8 directions, lie on another
+// Does the first return beyond contour pixel (u, v), in any of the 4 directions, lie on another
 // region and nearer to the camera by more than occluded_depth (an occluding edge in front of it)?
 bool next_to_nearer_surface(const OrganizedCloud& cloud, const Image<int32_t>& labels, int u, int v, int32_t label,
                             const SegmentationParams& p) {
   const int w = labels.width, h = labels.height;
   const float z0 = cloud.z.data[static_cast<size_t>(v) * w + u];
   if (!(z0 > 0)) return false;
-  static const int dirs[8][2] = {{1, 0}, {-1, 0}, {0, 1}, {0, -1}, {1, 1}, {1, -1}, {-1, 1}, {-1, -1}};
+  static const int dirs[4][2] = {{1, 0}, {-1, 0}, {0, 1}, {0, -1}};
   for (const auto& d : dirs) {
     for (int step = 1; step <= p.occluded_search; ++step) {
       const int x = u + d[0] * step, y = v + d[1] * step;
       if (x < 0 || y < 0 || x >= w || y >= h) break;
       const size_t i = static_cast<size_t>(y) * w + x;
-      if (labels.data[i] == label) continue;  // still on this surface (the contour bends)
+      if (labels.data[i] == label) {
+        if (step == 1) break;  // into the surface: nothing beyond it this way
+        continue;              // back on this surface (the contour bends)
+      }
       const float z = cloud.z.data[i];
       if (!(z > 0)) continue;  // no return: look further
       if (z < z0 - p.occluded_depth) return true;
@@ -116,10 +119,12 @@ void extract_surfaces(const PinholeCamera& cam, const OrganizedCloud& cloud, con
     std::vector<Vec3> raw(m);
     std::vector<uint32_t> pixels(m);
     size_t hidden = 0;  // contour pixels next to a nearer surface
+    const double hidden_enough = p.occluded_share * static_cast<double>(m);
     for (size_t k = 0; k < m; ++k) {
       const int u = outer[k].x + cl.u0 - 1, v = outer[k].y + cl.v0 - 1;
       if (u <= margin || v <= margin || u >= w - 1 - margin || v >= h - 1 - margin) s.touches_image_border = true;
-      hidden += next_to_nearer_surface(cloud, labels, u, v, label, p);
+      if (static_cast<double>(hidden) <= hidden_enough)  // once over the share, the answer is known
+        hidden += next_to_nearer_surface(cloud, labels, u, v, label, p);
       raw[k] = boundary_point(cam, cloud, normals, u, v, pl, p, cos_boundary);
       pixels[k] = static_cast<uint32_t>(u) | static_cast<uint32_t>(v) << 16;
     }
@@ -144,7 +149,7 @@ void extract_surfaces(const PinholeCamera& cam, const OrganizedCloud& cloud, con
       flat[k] = cv::Point2f(static_cast<float>(ak), static_cast<float>(bk));
       s.boundary_points[k] = s.centroid + ak * e1 + bk * e2;
     }
-    s.occluded = static_cast<double>(hidden) > p.occluded_share * static_cast<double>(m);
+    s.occluded = static_cast<double>(hidden) > hidden_enough;
     std::vector<cv::Point2f> simple;
     cv::approxPolyDP(flat, simple, p.polygon_tolerance, true);
     if (simple.size() < 3) continue;  // collapsed: no surface
