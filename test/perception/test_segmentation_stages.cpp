@@ -336,6 +336,56 @@ TEST(Boundary, OfABlockTopIsItsRectangle) {
   EXPECT_NEAR((f.pose * top->centroid - Vec3(1.1, 0.05, 0.1)).norm(), 0.0, 0.005);
 }
 
+// The floor in front of a step whose riser rises across the view: the floor's boundary runs along
+// the riser's foot. The band around that corner has no normals here (as at the image border, or
+// where noise spoils them): the flood fill leaves it and region growing takes back the riser's
+// lowest pixels, which lie up to the growing tolerance (2.8 cm) above the floor. Their rays meet
+// the floor's plane behind the riser; they must keep their own positions.
+TEST(Boundary, AFloorEndsAtTheFootOfARiserRisingFromIt) {
+  const auto step = box(Vec3(1.2, 0, 0.075), Vec3(0.4, 20, 0.15), 1);  // riser at x = 1.0
+  const Frame f = render({kGround, step}, head_camera(1.0), false);
+  const SegmentationParams p = full_resolution();
+  Image<float> depth;
+  depth.resize(f.cam.width, f.cam.height);
+  for (size_t i = 0; i < depth.size(); ++i) depth.data[i] = f.depth[i] * 0.001f;
+  OrganizedCloud cloud;
+  back_project(f.cam, depth, cloud);
+  NormalImage normals;
+  estimate_normals(f.cam, depth, p, normals);
+  int spoilt = 0;
+  for (int v = 0; v < f.cam.height; ++v)
+    for (int u = 0; u < f.cam.width; ++u) {
+      const size_t i = static_cast<size_t>(v) * f.cam.width + u;
+      const Vec3 w = f.pose * Vec3(cloud.x.data[i], cloud.y.data[i], cloud.z.data[i]);
+      if (w.x() > 0.96 && w.x() < 1.01 && w.z() < 0.04) normals.valid(u, v) = 0, ++spoilt;
+    }
+  ASSERT_GT(spoilt, 1000);
+  Image<int32_t> labels;
+  std::vector<int> counts;
+  std::vector<Vec3> means;
+  flood_fill_labels(depth, normals, p, labels, counts, means);
+  const std::vector<int> interest = clusters_of_interest(counts, means, f.cam.pixels(), f.up(), p);
+  const std::vector<Cluster> grown = grow_regions(cloud, normals, interest, p, f.up(), labels);
+  std::vector<Surface> s;
+  extract_surfaces(f.cam, cloud, normals, labels, grown, p, s);
+  const Surface* floor = nullptr;
+  for (const Surface& x : s)
+    if (std::fabs((f.pose * x.centroid).z()) < 0.02) floor = &x;
+  ASSERT_NE(floor, nullptr);
+  double beyond = -1;  // [m] the farthest a boundary point along the riser lies past it
+  int along = 0;
+  for (const Vec3& q : floor->boundary_points) {
+    const Vec3 w = f.pose * q;
+    if (std::fabs(w.y()) > 0.25 || std::fabs(w.x() - 1.0) > 0.1) continue;
+    ++along;
+    beyond = std::max(beyond, w.x() - 1.0);
+  }
+  ASSERT_GT(along, 50) << "the floor's boundary runs along the riser";
+  // A ray at 58 degrees below the horizon meets the floor 0.62 h behind a riser point at height
+  // h; boundary_a (6 mm) of height is what may still take the intersection.
+  EXPECT_LT(beyond, 0.62 * p.boundary_a + 0.001);
+}
+
 // The block top of the test above with a post in front of it, between it and the camera: the top
 // is still found, but its boundary runs along the nearer post, so it is not seen whole; without
 // the post, and for the ground around it, nothing is hidden by a nearer surface.

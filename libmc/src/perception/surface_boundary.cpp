@@ -41,12 +41,16 @@ Vec3 boundary_point(const PinholeCamera& cam, const OrganizedCloud& cloud, const
   const bool faces_elsewhere =
       normals.valid.data[k] &&
       Vec3(normals.nx.data[k], normals.ny.data[k], normals.nz.data[k]).dot(pl.n) < cos_boundary;
-  if (std::fabs(den) > 1e-6 && !faces_elsewhere) {
+  const Vec3 x(cloud.x.data[i], cloud.y.data[i], z);
+  const double height = pl.n.dot(x) - pl.d;
+  // A point more than boundary_a above the plane does not see it: it is on a riser rising from
+  // the surface's edge (one without a normal, at the image border or a depth edge, is not known
+  // to face elsewhere), and its ray meets the plane behind that riser.
+  if (std::fabs(den) > 1e-6 && !faces_elsewhere && height <= p.boundary_a) {
     const double z_plane = pl.d / den;
     if (std::fabs(z - z_plane) <= p.boundary_a + p.boundary_b * z * z) return ray * z_plane;
   }
-  const Vec3 x(cloud.x.data[i], cloud.y.data[i], z);
-  return x - (pl.n.dot(x) - pl.d) * pl.n;
+  return x - height * pl.n;
 }
 
 // Does the first return beyond contour pixel (u, v), in any of the 4 directions, lie on another

@@ -77,8 +77,9 @@ struct SegmentationParams {
   // the growing tolerance of the other's plane, are one surface (a tread Alg. 1 cut in two).
   double merge_angle = 0.05;  // [rad]
   // Boundary (step 6): a boundary pixel sees the plane when its depth is within boundary_a +
-  // boundary_b z^2 of where its ray meets the plane and it has no normal at more than
-  // boundary_angle from the plane's; its point is then that intersection (exact up to the pixel).
+  // boundary_b z^2 of where its ray meets the plane, it lies at most boundary_a above the plane and
+  // it has no normal at more than boundary_angle from the plane's; its point is then that
+  // intersection (exact up to the pixel).
   // Any other (a riser pixel grown into a tread) is projected onto the plane along the normal.
   // Douglas-Peucker tolerance of the polygon in the plane.
   double boundary_a = 0.006, boundary_b = 0.006;  // [m], [1/m]
