@@ -10,8 +10,13 @@ segmentation:             # steps 3-4 on the image downsampled by analysis_scale
                           # with normal_window 7, normal_offset 3, flood_angle 0.10)
   {analysis_scale: 2, normal_window: 3, normal_offset: 2, flood_angle: 0.12, min_cluster_fraction: 0.01,
    max_tilt: 0.35}
+# The camera pose is filtered (surface_map.hpp): odometry_noise [m, rad] per frame plus
+# drift_per_metre^2 per metre the camera moves is the prediction's variance, and drift_floor +
+# drift_per_metre x (metres moved) bounds any alignment. The simulated robot's odometry is exact
+# (camera_sim's pose_drift is 0), hence the small values; on a robot, its odometry's errors.
 map: {bins: 72, gain: 0.2, match_distance: 0.25, match_angle: 0.25, max_correction: 0.25,
-      drift_floor: 0.01, drift_per_metre: 0.02,  # [m], [m/m]: how far the odometry may be off
+      drift_floor: 0.01, drift_per_metre: 0.005,  # [m], [m/m]: how far the odometry may be off
+      odometry_noise_position: 0.0001, odometry_noise_rotation: 0.0001,
       tilt_from_odometry: true,  # roll and pitch from the IMU: the alignment corrects x, y, z, yaw
       publish_after: 2}   # frames a surface is seen in before SURFACE_MAP carries it
 obstacles:

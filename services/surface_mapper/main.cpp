@@ -52,6 +52,9 @@ mc::rt::ConfigSchema schema() {
   s.add("segmentation.flood_angle", 0.12, "[rad] Alg. 1: neighbours' normals within this", 0.01, 1.5);
   s.add("segmentation.min_cluster_fraction", 0.01, "of the image's pixels, for a cluster of interest", 1e-5, 0.5);
   s.add("segmentation.max_tilt", 0.35, "[rad] of a support surface from horizontal", 0.01, 1.5);
+  s.add("segmentation.merge_angle", 0.05,
+        "[rad] touching pieces of one plane whose normals are this close are one surface (region_merging.cpp)", 0.0,
+        1.5);
   s.add("map.bins", int64_t{72}, "angular bins of a fused boundary", 8.0, 4096.0);
   s.add("map.gain", 0.2, "low-pass gain of a new observation (the paper's 1/5)", 0.01, 1.0);
   s.add("map.match_distance", 0.25, "[m] centroids closer may match", 0.001);
@@ -62,6 +65,11 @@ mc::rt::ConfigSchema schema() {
   s.add("map.tilt_from_odometry", true,
         "the camera pose's roll and pitch do not drift (an IMU observes gravity): the alignment corrects position "
         "and yaw only; false: all six");
+  s.add("map.odometry_noise_position", 0.0005,
+        "[m] per frame: the camera pose prediction's noise (plus drift_per_metre^2 per metre moved), the filter's "
+        "process noise (surface_map.hpp)",
+        1e-9);
+  s.add("map.odometry_noise_rotation", 0.0005, "[rad] per frame: the same for its rotation", 1e-9);
   s.add("obstacles.enabled", true, "fill and publish OBSTACLE_MAP");
   s.add("obstacles.every", int64_t{3}, "insert every n-th frame into the grid", 1.0, 1000.0);
   s.add("obstacles.publish_every", int64_t{15}, "publish OBSTACLE_MAP every n-th frame", 1.0, 1000.0);
@@ -395,6 +403,7 @@ int main(int argc, char** argv) {
         seg.flood_angle = c.get<double>("segmentation.flood_angle");
         seg.min_cluster_fraction = c.get<double>("segmentation.min_cluster_fraction");
         seg.max_tilt = c.get<double>("segmentation.max_tilt");
+        seg.merge_angle = c.get<double>("segmentation.merge_angle");
         mc::SurfaceMapParams map;
         map.bins = static_cast<int>(c.get<int64_t>("map.bins"));
         map.gain = c.get<double>("map.gain");
@@ -404,6 +413,8 @@ int main(int argc, char** argv) {
         map.drift_floor = c.get<double>("map.drift_floor");
         map.drift_per_metre = c.get<double>("map.drift_per_metre");
         map.tilt_from_odometry = c.get<bool>("map.tilt_from_odometry");
+        map.odometry_noise_position = c.get<double>("map.odometry_noise_position");
+        map.odometry_noise_rotation = c.get<double>("map.odometry_noise_rotation");
         mc::ObstacleGridParams grid;
         grid.resolution = c.get<double>("obstacles.resolution");
         const std::vector<double> size = c.get<std::vector<double>>("obstacles.size");

@@ -119,6 +119,8 @@ double map_update_median_ms() {
   // so that the timed update aligns, the work it measures
   mc::SurfaceMapParams poor_odometry;
   poor_odometry.drift_floor = 0.2;
+  poor_odometry.odometry_noise_position = 0.05;  // per frame: the filter's prediction counts for little
+  poor_odometry.odometry_noise_rotation = 0.05;
   mc::SurfaceMap base(poor_odometry);
   const Pose p0 = camera_at(0, 0, 0);
   base.update(tiles(p0, 0, 10, 0, 6), p0, 0);

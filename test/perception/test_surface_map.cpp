@@ -30,6 +30,8 @@ Pose camera_at(double x, double yaw) {
 SurfaceMapParams poor_odometry() {
   SurfaceMapParams p;
   p.drift_floor = 0.2;
+  p.odometry_noise_position = 0.05;  // per frame: each frame's matches decide
+  p.odometry_noise_rotation = 0.05;
   return p;
 }
 
@@ -49,12 +51,14 @@ TEST(SurfaceMap, AlignsAFrameWhosePoseJumpedAndKeepsTheIds) {
   EXPECT_TRUE(u.aligned) << u.note;
   EXPECT_EQ(u.matched, 4);
   EXPECT_EQ(u.added, 0);
-  EXPECT_NEAR((map.world_T_camera().p - truth.p).norm(), 0, 1e-6);
-  EXPECT_NEAR(Eigen::AngleAxisd(map.world_T_camera().R.transpose() * truth.R).angle(), 0, 1e-6);
+  // The filter's prior (5 cm and 0.05 rad a frame) against four whole matches (1 cm centroids):
+  // it keeps about 1 % of the jump (4 cm, 0.05 rad); 5 % is the bound.
+  EXPECT_NEAR((map.world_T_camera().p - truth.p).norm(), 0, 0.05 * 0.04);
+  EXPECT_NEAR(Eigen::AngleAxisd(map.world_T_camera().R.transpose() * truth.R).angle(), 0, 0.05 * 0.05);
   const auto world = map.world_surfaces();
   ASSERT_EQ(world.size(), 4u);
   for (size_t k = 0; k < 4; ++k) EXPECT_EQ(world[k].id, static_cast<int64_t>(k + 1));
-  EXPECT_NEAR((world[1].centroid - Vec3(0.58, 0, 0.10)).norm(), 0, 1e-6);
+  EXPECT_NEAR((world[1].centroid - Vec3(0.58, 0, 0.10)).norm(), 0, 0.5e-3);
 }
 
 TEST(SurfaceMap, FusesTwoHalvesOfASurfaceIntoOne) {
@@ -112,6 +116,15 @@ TEST(SurfaceMap, PiecesOfOneSurfaceAreOneAndSeparateStonesStayApart) {
 
 // The floor seen in part, from a pose 3 cm, 2 cm high and 0.02 rad of yaw off: returns the update
 // and the camera pose the map settled on.
+// The share of the height error the alignment of floor_seen_in_part corrects: the posterior of
+// the prediction's variance (noise^2 + drift_per_metre^2 x moved) and the plane's (Kalman gain).
+double height_gain(const SurfaceMapParams& p, double moved) {
+  const double prior =
+      p.odometry_noise_position * p.odometry_noise_position + p.drift_per_metre * p.drift_per_metre * moved;
+  const double plane = p.alignment.plane_sigma * p.alignment.plane_sigma;
+  return prior / (prior + plane);
+}
+
 MapUpdate floor_seen_in_part(SurfaceMapParams params, Pose& truth, Pose& reported, Pose& estimate) {
   SurfaceMap map(params);
   const Pose p0 = camera_at(0, 0);
@@ -133,10 +146,13 @@ TEST(SurfaceMap, OnePlaneSeenInPartCorrectsOnlyHeightAndTilt) {
   // A plane observes its offset and its normal's two tilts, nothing along it or about it.
   EXPECT_EQ(u.directions, 6);
   EXPECT_EQ(u.observed_directions, 3);
-  EXPECT_NEAR(est.p.z(), truth.p.z(), 1e-6);
+  // The height as the filter weighs it, up to what the tilt prior's lever arm couples in (as much
+  // again at most); along and about the plane the prediction stays.
+  const double gain = height_gain(params, (reported.p - camera_at(0, 0).p).norm());
+  EXPECT_NEAR(est.p.z(), truth.p.z(), 2 * 0.02 * (1 - gain));
   EXPECT_NEAR(est.p.x(), reported.p.x(), 1e-6);
   EXPECT_NEAR(est.p.y(), reported.p.y(), 1e-6);
-  EXPECT_NEAR(Eigen::AngleAxisd(est.R.transpose() * reported.R).angle(), 0, 1e-6);
+  EXPECT_NEAR(Eigen::AngleAxisd(est.R.transpose() * reported.R).angle(), 0, 0.5e-3);
 }
 
 TEST(SurfaceMap, WithTiltFromTheOdometryOnePlaneCorrectsOnlyHeight) {
@@ -145,7 +161,9 @@ TEST(SurfaceMap, WithTiltFromTheOdometryOnePlaneCorrectsOnlyHeight) {
   EXPECT_TRUE(u.aligned) << u.note;
   EXPECT_EQ(u.directions, 4);  // x, y, z and yaw
   EXPECT_EQ(u.observed_directions, 1);
-  EXPECT_NEAR(est.p.z(), truth.p.z(), 1e-6);
+  // The height error was 2 cm; the filter corrects the gain's share of it, exactly.
+  const double gain = height_gain(poor_odometry(), (reported.p - camera_at(0, 0).p).norm());
+  EXPECT_NEAR(est.p.z(), reported.p.z() - 0.02 * gain, 1e-6);
   EXPECT_NEAR(est.p.x(), reported.p.x(), 1e-6);
   EXPECT_NEAR(est.p.y(), reported.p.y(), 1e-6);
   EXPECT_NEAR(Eigen::AngleAxisd(est.R.transpose() * reported.R).angle(), 0, 1e-6);

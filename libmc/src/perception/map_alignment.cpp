@@ -19,7 +19,7 @@ std::string AlignmentWeights::check() const {
 }
 
 Alignment align_to_map(const std::vector<SurfaceMatch>& matches, const AlignmentWeights& w,
-                       const std::optional<Vec3>& vertical) {
+                       const std::optional<Vec3>& vertical, const AlignmentPrior* given) {
   using Mat6 = Eigen::Matrix<double, 6, 6>;
   using Vec6 = Eigen::Matrix<double, 6, 1>;
   Alignment out;
@@ -32,7 +32,10 @@ Alignment align_to_map(const std::vector<SurfaceMatch>& matches, const Alignment
   else
     B.bottomRightCorner<3, 3>().setIdentity();
   out.directions = n;
-  if (matches.empty()) return out;
+  if (matches.empty()) {
+    if (given) out.covariance = given->covariance;  // nothing learnt
+    return out;
+  }
   // Rotate about the frame centroids' mean: translation and rotation decouple.
   Vec3 pivot = Vec3::Zero();
   for (const SurfaceMatch& m : matches) pivot += m.frame_centroid;
@@ -40,12 +43,26 @@ Alignment align_to_map(const std::vector<SurfaceMatch>& matches, const Alignment
 
   Mat3 R = Mat3::Identity();
   Vec3 t = Vec3::Zero();  // p' = R (p - pivot) + pivot + t
+  // A given prior about the camera, moved to the pivot: a rotation w about the camera is the same
+  // rotation about the pivot plus the translation w x (pivot - camera), x_pivot = A x_camera.
+  Mat6 A = Mat6::Identity();
+  Eigen::MatrixXd prior_information;  // in the parameters y
+  if (given) {
+    A.topRightCorner<3, 3>() = -skew(pivot - given->centre);
+    const Eigen::MatrixXd cov = B.transpose() * (A * given->covariance * A.transpose()) * B;
+    prior_information = (cov + 1e-12 * Eigen::MatrixXd::Identity(n, n)).inverse();
+  }
   // Position and rotation in units of their prior sigmas, so that the two compare.
   Eigen::VectorXd sigmas(n);
-  sigmas.head<3>().setConstant(w.prior_position);
-  sigmas.tail(n - 3).setConstant(w.prior_rotation);
+  if (given) {
+    sigmas = prior_information.diagonal().cwiseInverse().cwiseSqrt();
+  } else {
+    sigmas.head<3>().setConstant(w.prior_position);
+    sigmas.tail(n - 3).setConstant(w.prior_rotation);
+  }
   const Eigen::MatrixXd scale = sigmas.asDiagonal(), scale_inv = sigmas.cwiseInverse().asDiagonal();
   double cost = 0;
+  Eigen::MatrixXd information;  // of the last iteration, prior included
   for (int iteration = 0; iteration < 10; ++iteration) {
     Mat6 H6 = Mat6::Zero();
     Vec6 g6 = Vec6::Zero();
@@ -83,11 +100,13 @@ Alignment align_to_map(const std::vector<SurfaceMatch>& matches, const Alignment
       else
         prior_scaled += eig.eigenvectors().col(i) * eig.eigenvectors().col(i).transpose();
     }
-    const Eigen::MatrixXd prior = scale_inv * prior_scaled * scale_inv;
+    // A given prior holds every direction, in proportion to the prediction's certainty there.
+    const Eigen::MatrixXd prior = given ? prior_information : scale_inv * prior_scaled * scale_inv;
     Vec6 x;
     x << t, log_so3(R);
     H += prior;
     g -= prior * (B.transpose() * x);
+    information = H;
     const Vec6 step = B * H.ldlt().solve(g);
     t += step.head<3>();
     R = exp_so3(step.tail<3>()) * R;
@@ -96,6 +115,12 @@ Alignment align_to_map(const std::vector<SurfaceMatch>& matches, const Alignment
   out.correction.R = R;
   out.correction.p = pivot + t - R * pivot;
   out.rms = std::sqrt(cost / (6.0 * matches.size()));
+  if (given) {  // back about the camera: x_camera = A^-1 x_pivot
+    Mat6 A_inv = Mat6::Identity();
+    A_inv.topRightCorner<3, 3>() = skew(pivot - given->centre);
+    const Mat6 cov_pivot = B * information.inverse() * B.transpose();
+    out.covariance = A_inv * cov_pivot * A_inv.transpose();
+  }
   return out;
 }
 

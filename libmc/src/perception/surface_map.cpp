@@ -76,6 +76,8 @@ std::string SurfaceMapParams::check() const {
     e << "max_correction must be > 0";
   else if (!(drift_floor >= 0) || !(drift_per_metre >= 0))
     e << "drift_floor and drift_per_metre must be >= 0";
+  else if (!(odometry_noise_position > 0) || !(odometry_noise_rotation > 0))
+    e << "odometry_noise_position and odometry_noise_rotation must be > 0";
   else if (const std::string a = alignment.check(); !a.empty())
     e << "alignment: " << a;
   return e.str();
@@ -90,6 +92,7 @@ void SurfaceMap::clear() {
   initialised_ = false;
   next_id_ = 1;
   travelled_ = 0;
+  pose_covariance_.setZero();
 }
 
 void SurfaceMap::rebase(const Pose& world_T_camera) {
@@ -202,9 +205,26 @@ MapUpdate SurfaceMap::update(const std::vector<Surface>& surfaces, const Pose& w
     initialised_ = true;
   } else {
     // Prediction: the last estimate moved by the camera's motion between the frames' poses.
+    const Vec3 before = map_T_camera_.p;
     map_T_camera_ = map_T_camera_ * (last_world_T_camera_.inverse() * world_T_camera);
-    travelled_ += (world_T_camera.p - last_world_T_camera_.p).norm();
+    const double moved = (world_T_camera.p - last_world_T_camera_.p).norm();
+    travelled_ += moved;
     last_world_T_camera_ = world_T_camera;
+    // ... and its uncertainty: the error about the old camera position seen about the new one
+    // (a rotation error moves a point by w x (its offset)), plus the odometry's noise.
+    Eigen::Matrix<double, 6, 6> shift = Eigen::Matrix<double, 6, 6>::Identity();
+    shift.topRightCorner<3, 3>() = -skew(map_T_camera_.p - before);
+    const double dp = params_.drift_per_metre;
+    const double qp = params_.odometry_noise_position * params_.odometry_noise_position + dp * dp * moved;
+    const double qr = params_.odometry_noise_rotation * params_.odometry_noise_rotation + dp * dp * moved;
+    pose_covariance_ = shift * pose_covariance_ * shift.transpose();
+    pose_covariance_.topLeftCorner<3, 3>().diagonal().array() += qp;
+    if (params_.tilt_from_odometry) {  // the IMU keeps roll and pitch: only yaw drifts
+      const Vec3 v = world_T_map_.R.transpose() * Vec3::UnitZ();
+      pose_covariance_.bottomRightCorner<3, 3>() += qr * v * v.transpose();
+    } else {
+      pose_covariance_.bottomRightCorner<3, 3>().diagonal().array() += qr;
+    }
   }
   const Pose odometry = odometry_map_T_world_ * world_T_camera;  // map frame
   const double drift_budget = params_.drift_floor + params_.drift_per_metre * travelled_;
@@ -230,8 +250,16 @@ MapUpdate SurfaceMap::update(const std::vector<Surface>& surfaces, const Pose& w
     return out;
   };
 
-  std::vector<Observation> obs = to_map(map_T_camera_);
+  // Each round matches at the current estimate and aligns the prediction's observations with
+  // those matches: the correction is from the prediction, where the prior is centred.
+  const Pose predicted = map_T_camera_;
+  const std::vector<Observation> predicted_obs = to_map(predicted);
+  std::vector<Observation> obs = predicted_obs;
   std::vector<int> matches = match(obs);
+  const AlignmentPrior prior{pose_covariance_, predicted.p};
+  Eigen::Matrix<double, 6, 6> posterior = pose_covariance_;  // the prediction's, unless aligned
+  const std::optional<Vec3> vertical =
+      params_.tilt_from_odometry ? std::optional<Vec3>(world_T_map_.R.transpose() * Vec3::UnitZ()) : std::nullopt;
   if (!surfaces_.empty()) {
     for (int it = 0; it < params_.max_iterations; ++it) {
       up.iterations = it + 1;
@@ -239,20 +267,18 @@ MapUpdate SurfaceMap::update(const std::vector<Surface>& surfaces, const Pose& w
       for (size_t o = 0; o < obs.size(); ++o) {
         if (matches[o] < 0) continue;
         const MapSurface& m = surfaces_[matches[o]];
-        pairs.push_back({obs[o].centroid, obs[o].normal, m.centroid, m.normal, obs[o].complete && m.complete});
+        const Observation& p = predicted_obs[o];
+        pairs.push_back({p.centroid, p.normal, m.centroid, m.normal, p.complete && m.complete});
       }
       if (static_cast<int>(pairs.size()) < params_.min_matches) {
         up.note = std::to_string(pairs.size()) + " matches: camera pose trusted";
         break;
       }
-      const std::optional<Vec3> vertical =
-          params_.tilt_from_odometry ? std::optional<Vec3>(world_T_map_.R.transpose() * Vec3::UnitZ()) : std::nullopt;
-      const Alignment a = align_to_map(pairs, params_.alignment, vertical);
+      const Alignment a = align_to_map(pairs, params_.alignment, vertical, &prior);
       up.directions = a.directions;
-      const Pose& T = a.correction;
-      const Pose total = T * up.correction;  // the frame's correction so far, bounded as a whole
+      const Pose& total = a.correction;  // from the prediction
       const double angle = Eigen::AngleAxisd(total.R).angle();
-      const Pose drift = (T * map_T_camera_) * odometry.inverse();  // from the odometry's pose
+      const Pose drift = (total * predicted) * odometry.inverse();  // from the odometry's pose
       const double drift_angle = Eigen::AngleAxisd(drift.R).angle();
       const bool too_large = total.p.norm() > params_.max_correction || angle > params_.max_correction;
       if (too_large || drift.p.norm() > drift_budget || drift_angle > drift_budget) {
@@ -265,7 +291,8 @@ MapUpdate SurfaceMap::update(const std::vector<Surface>& surfaces, const Pose& w
                << " m travelled): camera pose trusted";
         up.note = note.str();
         // Back to the prediction, and its matches.
-        map_T_camera_ = up.correction.inverse() * map_T_camera_;
+        map_T_camera_ = predicted;
+        posterior = pose_covariance_;
         up.correction = Pose();
         up.aligned = false;
         up.observed_directions = 0;
@@ -274,15 +301,18 @@ MapUpdate SurfaceMap::update(const std::vector<Surface>& surfaces, const Pose& w
         break;
       }
       up.observed_directions = a.observed_directions;
-      map_T_camera_ = T * map_T_camera_;
-      up.correction = T * up.correction;
+      map_T_camera_ = total * predicted;
+      up.correction = total;
       up.aligned = true;
+      posterior = a.covariance;
       obs = to_map(map_T_camera_);
       const std::vector<int> again = match(obs);
       if (again == matches) break;
       matches = again;
     }
   }
+
+  pose_covariance_ = posterior;
 
   for (size_t o = 0; o < obs.size(); ++o) {
     if (matches[o] >= 0) {

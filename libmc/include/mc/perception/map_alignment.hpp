@@ -42,14 +42,26 @@ struct SurfaceMatch {
   bool whole = false;  // seen whole in the frame and in the map
 };
 
+// The pose prediction's uncertainty, for a filter over frames (SurfaceMap): the covariance of the
+// camera pose's error, position then rotation (both in the map frame, the rotation about
+// `centre`, the camera's position). With it, the alignment is the posterior of that prior and the
+// matches in every direction (a Kalman update), not the matches alone where they observe.
+struct AlignmentPrior {
+  Eigen::Matrix<double, 6, 6> covariance = Eigen::Matrix<double, 6, 6>::Zero();
+  Vec3 centre = Vec3::Zero();
+};
+
 struct Alignment {
   Pose correction;              // apply to the frame: correction * frame ~ map
   int directions = 6;           // corrected: 6 (x, y, z, roll, pitch, yaw), or 4 (x, y, z, yaw)
   int observed_directions = 0;  // of those
   double rms = 0;               // weighted residual of the matches after the correction
+  // With a prior: the corrected pose's covariance, in the prior's terms (about its centre); zero
+  // in the directions not corrected (roll and pitch with `vertical`).
+  Eigen::Matrix<double, 6, 6> covariance = Eigen::Matrix<double, 6, 6>::Zero();
 };
 
 Alignment align_to_map(const std::vector<SurfaceMatch>& matches, const AlignmentWeights& weights = {},
-                       const std::optional<Vec3>& vertical = std::nullopt);
+                       const std::optional<Vec3>& vertical = std::nullopt, const AlignmentPrior* prior = nullptr);
 
 }  // namespace mc

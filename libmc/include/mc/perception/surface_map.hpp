@@ -3,8 +3,10 @@
 // the camera's motion since (from the frames' poses), matched to the map by centroid proximity,
 // and, with at least three matches, aligned by the rigid transform that best maps them onto the
 // map's (map_alignment.hpp: centroids of whole views, planes and normals of all), matching again
-// until the matches no longer change; an alignment farther from the odometry than its drift
-// budget is refused (bad matches, not odometry error). Matched or overlapping surfaces are fused (also a second
+// until the matches no longer change. The pose is filtered over frames: the alignment is the
+// posterior of the prediction, whose uncertainty grows with the odometry's noise, and the
+// matches (a Kalman update, map_alignment.hpp); an alignment farther from the odometry than its
+// drift budget is refused (bad matches, not odometry error). Matched or overlapping surfaces are fused (also a second
 // piece of a matched one, and map surfaces that grew into each other in one plane): centroid and
 // normal by a 1/5 low-pass, boundaries by angular bins about the centroid keeping the farthest
 // point per bin (a surface already seen whole takes boundary points only from frames aligned in
@@ -38,6 +40,15 @@ struct SurfaceMapParams {
   // 0.2 m). Set them to the odometry's error: a robot's kinematic odometry, a SLAM's pose.
   double drift_floor = 0.01;
   double drift_per_metre = 0.02;
+  // The camera pose estimate is filtered over frames (a Kalman filter on its error): each frame's
+  // prediction (the last estimate moved by the odometry's motion) grows less certain by the
+  // odometry's noise, odometry_noise^2 per frame plus drift_per_metre^2 per metre moved [m^2, and
+  // rad^2 for the rotation], and the alignment is the posterior of that prediction and the frame's
+  // matches (map_alignment.hpp). A good odometry is then corrected slowly, so one frame's biased
+  // matches (a part of a surface passing for whole) move the map by little; a poor one by the
+  // matches alone. Without the filter each frame followed its matches wherever they observed.
+  double odometry_noise_position = 0.0005;  // [m] per frame
+  double odometry_noise_rotation = 0.0005;  // [rad] per frame
   // The odometry's roll and pitch do not drift (an IMU observes gravity): the alignment corrects
   // position and yaw only (map_alignment.hpp). false: all six, for a pose source without gravity.
   bool tilt_from_odometry = true;
@@ -107,6 +118,8 @@ class SurfaceMap {
   Pose world_T_map_, map_T_camera_, last_world_T_camera_;
   Pose odometry_map_T_world_;  // where the odometry alone puts the camera: this * world_T_camera
   double travelled_ = 0;       // [m] by the camera since the first frame (or the last rebase)
+  // Of the camera pose estimate's error: position, rotation (map frame, about the camera).
+  Eigen::Matrix<double, 6, 6> pose_covariance_ = Eigen::Matrix<double, 6, 6>::Zero();
   int64_t next_id_ = 1;
 };
 
