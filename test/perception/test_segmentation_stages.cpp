@@ -187,16 +187,27 @@ TEST(FloodFill, SplitsAStepIntoTreadAndGroundAndDropsTheRiser) {
   EXPECT_LT(riser_in, (2 * tol / 0.15 + 0.05) * riser_px);
 }
 
+// Steps 1-3 of a frame by hand (depth in metres, the cloud, normals at the params' resolution),
+// for the tests that spoil normals before the flood fill.
+struct Stages {
+  Image<float> depth;
+  OrganizedCloud cloud;
+  NormalImage normals;
+  Stages(const Frame& f, const SegmentationParams& p) {
+    depth.resize(f.cam.width, f.cam.height);
+    for (size_t i = 0; i < depth.size(); ++i) depth.data[i] = f.depth[i] * 0.001f;
+    back_project(f.cam, depth, cloud);
+    estimate_normals(f.cam, depth, p, normals);
+  }
+};
+
 TEST(RegionGrowing, FillsAHoleTheFloodFillLeft) {
   const Frame f = render({kGround}, head_camera(1.0), false);
   SegmentationParams p;
-  Image<float> depth;
-  depth.resize(f.cam.width, f.cam.height);
-  for (size_t i = 0; i < depth.size(); ++i) depth.data[i] = f.depth[i] * 0.001f;
-  OrganizedCloud cloud;
-  back_project(f.cam, depth, cloud);
-  NormalImage normals;
-  estimate_normals(f.cam, depth, p, normals);
+  Stages st(f, p);
+  const Image<float>& depth = st.depth;
+  const OrganizedCloud& cloud = st.cloud;
+  NormalImage& normals = st.normals;
   // Spoil the normals in a disc (what noise does): the flood fill cannot enter it.
   const int cu = 320, cv = 240, r = 30;
   int hole = 0;
@@ -345,13 +356,10 @@ TEST(Boundary, AFloorEndsAtTheFootOfARiserRisingFromIt) {
   const auto step = box(Vec3(1.2, 0, 0.075), Vec3(0.4, 20, 0.15), 1);  // riser at x = 1.0
   const Frame f = render({kGround, step}, head_camera(1.0), false);
   const SegmentationParams p = full_resolution();
-  Image<float> depth;
-  depth.resize(f.cam.width, f.cam.height);
-  for (size_t i = 0; i < depth.size(); ++i) depth.data[i] = f.depth[i] * 0.001f;
-  OrganizedCloud cloud;
-  back_project(f.cam, depth, cloud);
-  NormalImage normals;
-  estimate_normals(f.cam, depth, p, normals);
+  Stages st(f, p);
+  const Image<float>& depth = st.depth;
+  const OrganizedCloud& cloud = st.cloud;
+  NormalImage& normals = st.normals;
   int spoilt = 0;
   for (int v = 0; v < f.cam.height; ++v)
     for (int u = 0; u < f.cam.width; ++u) {
