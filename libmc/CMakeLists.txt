@@ -2,14 +2,20 @@
 
 
 
+# Collision meshes: assimp reads them, qhull makes their convex hulls (docs/DEPENDENCIES.md)
+find_package(assimp REQUIRED)
+find_package(Qhull REQUIRED)
 add_library(mc_model
   src/model/model.cpp
   src/model/urdf_loader.cpp
+  src/model/mesh_file.cpp
+  src/model/convex_hull.cpp
   src/model/kinematics.cpp
   src/model/com_coordinates.cpp
   src/model/plausibility.cpp)
 target_include_directories(mc_model PUBLIC include)
-target_link_libraries(mc_model PUBLIC Eigen3::Eigen PRIVATE urdfdom::urdfdom_model tinyxml console_bridge)
+target_link_libraries(mc_model PUBLIC Eigen3::Eigen PRIVATE urdfdom::urdfdom_model tinyxml console_bridge assimp::assimp
+  Qhull::qhull_r)
 
 add_library(mc_qp src/qp/qp_solver.cpp)
 target_include_directories(mc_qp PUBLIC include)

@@ -11,7 +11,8 @@ target_compile_definitions(test_runtime PRIVATE MC_CONFIG_DIR="${MC_CONFIG_DIR}"
 gtest_discover_tests(test_runtime DISCOVERY_MODE PRE_TEST)
 
 add_executable(test_model_file services/test_model_file.cpp)
-target_link_libraries(test_model_file PRIVATE mc_model_file GTest::gtest_main)
+target_link_libraries(test_model_file PRIVATE mc_model_file mc_model GTest::gtest_main)
+target_include_directories(test_model_file PRIVATE support)
 target_compile_definitions(test_model_file PRIVATE MC_CONFIG_DIR="${MC_CONFIG_DIR}")
 gtest_discover_tests(test_model_file DISCOVERY_MODE PRE_TEST)
 
@@ -62,9 +63,10 @@ set_tests_properties(tools.e2e_bench PROPERTIES ENVIRONMENT "MC_ROOT=${PROJECT_S
 set_tests_properties(tools.bench_parser PROPERTIES ENVIRONMENT "MC_ROOT=${PROJECT_SOURCE_DIR}" TIMEOUT 60)
 
 # libmc
-add_executable(test_libmc_model libmc/test_kinematics.cpp libmc/test_urdf_errors.cpp libmc/test_force_distribution.cpp libmc/test_plausibility.cpp
+add_executable(test_libmc_model libmc/test_kinematics.cpp libmc/test_urdf_errors.cpp libmc/test_mesh_geometry.cpp libmc/test_force_distribution.cpp libmc/test_plausibility.cpp
   libmc/test_contact_sequence.cpp libmc/test_min_jerk.cpp)
 target_link_libraries(test_libmc_model PRIVATE mc_model mc_force mc_plan GTest::gtest_main)
+target_include_directories(test_libmc_model PRIVATE support)
 target_compile_definitions(test_libmc_model PRIVATE MC_CONFIG_DIR="${MC_CONFIG_DIR}")
 gtest_discover_tests(test_libmc_model DISCOVERY_MODE PRE_TEST)
 
@@ -94,10 +96,10 @@ if(MC_BUILD_BENCHMARKS)
 endif()
 
 # Simulation
-add_executable(test_sim sim/test_sim_world.cpp sim/test_scene.cpp)
+add_executable(test_sim sim/test_sim_world.cpp sim/test_scene.cpp sim/test_sim_meshes.cpp)
 target_link_libraries(test_sim PRIVATE mc_sim mc_force GTest::gtest_main)
 target_compile_definitions(test_sim PRIVATE MC_CONFIG_DIR="${MC_CONFIG_DIR}" MC_TEST_DATA="${CMAKE_CURRENT_SOURCE_DIR}/data")
-target_include_directories(test_sim PRIVATE libmc)
+target_include_directories(test_sim PRIVATE libmc support)
 gtest_discover_tests(test_sim DISCOVERY_MODE PRE_TEST)
 
 add_executable(test_bullet_sim_udp integration/test_bullet_sim_udp.cpp)
@@ -114,8 +116,9 @@ target_compile_definitions(test_libmc_stance PRIVATE MC_CONFIG_DIR="${MC_CONFIG_
 target_compile_definitions(test_libmc_stance PRIVATE MC_CONFIG_DIR="${MC_CONFIG_DIR}")
 gtest_discover_tests(test_libmc_stance DISCOVERY_MODE PRE_TEST)
 
-add_executable(test_libmc_collision libmc/test_collision.cpp libmc/test_support_solid.cpp)
+add_executable(test_libmc_collision libmc/test_collision.cpp libmc/test_support_solid.cpp libmc/test_mesh_collision.cpp)
 target_link_libraries(test_libmc_collision PRIVATE mc_collision GTest::gtest_main)
+target_include_directories(test_libmc_collision PRIVATE support)
 target_compile_definitions(test_libmc_collision PRIVATE MC_CONFIG_DIR="${MC_CONFIG_DIR}")
 gtest_discover_tests(test_libmc_collision DISCOVERY_MODE PRE_TEST)
 

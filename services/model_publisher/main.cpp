@@ -30,6 +30,7 @@ int main(int argc, char** argv) {
         int64_t loaded_mtime = mtime_ns(path);
         svc.log().info("publishing " + model.robot_name + " from " + path + " (hash " + model.content_hash + ")");
         for (const std::string& w : model.warnings) svc.report(path + ": " + w);
+        for (const std::string& n : model.notes) svc.log().info(path + ": " + n);
 
         auto publish = [&] {
           if (const int64_t m = mtime_ns(path); m != loaded_mtime) {

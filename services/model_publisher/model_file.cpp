@@ -3,6 +3,7 @@
 #include "mc/model/urdf_loader.hpp"
 
 #include <cstdio>
+#include <filesystem>
 #include <fstream>
 #include <regex>
 #include <sstream>
@@ -43,7 +44,11 @@ RobotModelFile read_robot_model(const std::string& path) {
   // Never publish a model the consumers cannot load: libmc's own loader reads it first and
   // names what is wrong (a joint naming a missing link, a bad limit, no mass).
   try {
-    m.warnings = load_urdf_string(m.urdf, path).warnings;
+    const std::string dir = std::filesystem::path(path).parent_path().string();
+    const Model loaded = load_urdf_string(m.urdf, path, dir);
+    m.warnings = loaded.warnings, m.notes = loaded.notes;
+    // consumers get the text without its directory: mesh URIs they can resolve anywhere here
+    m.urdf = with_absolute_mesh_uris(m.urdf, dir, path);
   } catch (const std::exception& e) {
     throw std::runtime_error(path + ": not a usable robot model: " + e.what());
   }

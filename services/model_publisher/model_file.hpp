@@ -12,6 +12,7 @@ struct RobotModelFile {
   std::string urdf;
   std::string content_hash;           // hex FNV-1a 64 of `urdf`
   std::vector<std::string> warnings;  // what libmc's loader leaves out (Model::warnings)
+  std::vector<std::string> notes;     // Model::notes
 };
 
 // 64-bit FNV-1a: a cheap, stable content hash (not a cryptographic one).

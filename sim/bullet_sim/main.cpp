@@ -370,6 +370,7 @@ int run(Service& svc) {
   sim.publish_state();
   svc.log().info("simulating " + sim.model.name + " in " + sim.scene.name + " (" + mode + ")");
   for (const std::string& w : sim.model.warnings) svc.report(cfg.path("urdf") + ": " + w);
+  for (const std::string& n : sim.model.notes) svc.log().info(cfg.path("urdf") + ": " + n);
 
   if (sim.lockstep) {
     svc.every(0.001, [&] {

@@ -6,6 +6,7 @@
 #include <BulletCollision/CollisionShapes/btBoxShape.h>
 #include <BulletCollision/CollisionShapes/btCapsuleShape.h>
 #include <BulletCollision/CollisionShapes/btCompoundShape.h>
+#include <BulletCollision/CollisionShapes/btConvexHullShape.h>
 #include <BulletCollision/CollisionShapes/btCylinderShape.h>
 #include <BulletCollision/CollisionShapes/btSphereShape.h>
 #include <BulletDynamics/Featherstone/btMultiBodyConstraintSolver.h>
@@ -142,6 +143,20 @@ SimWorld::~SimWorld() {
   w.removeMultiBody(&bullet_->multibody());
 }
 
+namespace {
+
+// A mesh link's hull. Its polyhedral features give a contact manifold clipped from faces (a
+// sole standing flat gets its four corners, as a box does), not one GJK point per step.
+std::unique_ptr<btCollisionShape> convex_hull_shape(const ConvexHull& hull) {
+  auto shape = std::make_unique<btConvexHullShape>();
+  for (const Vec3& v : hull.vertices) shape->addPoint(btVector3(v.x(), v.y(), v.z()), false);
+  shape->recalcLocalAabb();
+  shape->initializePolyhedralFeatures();
+  return shape;
+}
+
+}  // namespace
+
 void SimWorld::add_colliders() {
   btMultiBody& mb = bullet_->multibody();
   for (int b = 0; b < model_.num_bodies(); ++b) {
@@ -154,8 +169,9 @@ void SimWorld::add_colliders() {
         // limb cylinders are swept spheres (capsules): caps of the same radius beyond the ends
         case CollisionShape::Type::kCylinder: shape = std::make_unique<btCapsuleShapeZ>(s.size.x(), s.size.z()); break;
         case CollisionShape::Type::kSphere: shape = std::make_unique<btSphereShape>(s.size.x()); break;
+        case CollisionShape::Type::kConvex: shape = convex_hull_shape(*s.hull); break;
       }
-      shape->setMargin(0.001);
+      shape->setMargin(0.001);  // a hull's margin lies outside it: 1 mm larger than the planner's
       compound->addChildShape(bt(bullet_->bullet_frame(b).inverse() * s.placement), shape.get());
       in_->shapes.push_back(std::move(shape));
     }

@@ -117,21 +117,15 @@ TEST(UrdfModel, FixedJointsAreMergedAndKeptAsFrames) {
   EXPECT_THROW(m.joint("weld"), ModelError);
 }
 
-// A collision mesh is not silently dropped: the model says which link's was left out.
-TEST(UrdfWarnings, ACollisionMeshIsNamedNotDropped) {
-  const std::string inertial = R"(<inertial><mass value="1"/>
-    <inertia ixx="0.1" iyy="0.1" izz="0.1" ixy="0" ixz="0" iyz="0"/></inertial>)";
-  const std::string xml = robot(link("base") + "<link name=\"arm\">" + inertial +
-                                R"(<collision><geometry><mesh filename="package://r/arm.stl"/></geometry></collision>
-               <collision><geometry><box size="0.1 0.1 0.3"/></geometry></collision></link>)" +
-                                joint("shoulder", "base", "arm"));
-  const Model m = load_urdf_string(xml);
-  ASSERT_EQ(m.collisions.size(), 1u) << "the box";
-  ASSERT_EQ(m.warnings.size(), 1u);
-  EXPECT_NE(m.warnings[0].find("link 'arm': a collision mesh (package://r/arm.stl) is left out"), std::string::npos)
-      << m.warnings[0];
-  EXPECT_TRUE(load_urdf_file(std::string(MC_CONFIG_DIR) + "/robots/toro/toro.urdf").warnings.empty())
-      << "TORO's shapes are all primitives";
+// TORO is all primitives; its joint housings (the hip, shoulder, ankle, wrist and neck links
+// between two joints) carry mass and no shape, and are named in one note (a warning would make every service DEGRADED).
+TEST(UrdfWarnings, ToroNamesItsLinksWithoutShapesInOneLine) {
+  const Model m = load_urdf_file(std::string(MC_CONFIG_DIR) + "/robots/toro/toro.urdf");
+  EXPECT_TRUE(m.warnings.empty()) << m.warnings.front();
+  ASSERT_EQ(m.notes.size(), 1u);
+  for (const char* link : {"l_hip_yaw_link (1 kg)", "r_ankle_link (0.5 kg)", "neck_link", "r_wrist_link"})
+    EXPECT_NE(m.notes[0].find(link), std::string::npos) << link << " in " << m.notes[0];
+  EXPECT_EQ(m.notes[0].find("pelvis"), std::string::npos) << m.notes[0];
 }
 
 }  // namespace

@@ -22,12 +22,23 @@ fcl::Transform3d to_fcl(const Pose& X) {
   return T;
 }
 
-double bounding_radius(int type, const Vec3& size) {
-  switch (type) {
-    case 0: return 0.5 * size.norm();          // box
-    case 1: return 0.5 * size.z() + size.x();  // capsule or cylinder
-    default: return size.x();                  // sphere
+double bounding_radius(const CollisionShape& s) {
+  switch (s.type) {
+    case CollisionShape::Type::kBox: return 0.5 * s.size.norm();
+    case CollisionShape::Type::kCylinder: return 0.5 * s.size.z() + s.size.x();  // capsule
+    case CollisionShape::Type::kSphere: return s.size.x();
+    case CollisionShape::Type::kConvex: return s.hull->radius;
   }
+  return std::numeric_limits<double>::infinity();
+}
+
+// FCL's convex polytope of a hull: vertices, then faces as (3, i, j, k) each.
+Geometry fcl_convex(const ConvexHull& hull) {
+  auto vertices = std::make_shared<std::vector<fcl::Vector3d>>(hull.vertices.begin(), hull.vertices.end());
+  auto faces = std::make_shared<std::vector<int>>();
+  faces->reserve(4 * hull.triangles.size());
+  for (const auto& t : hull.triangles) faces->insert(faces->end(), {3, t[0], t[1], t[2]});
+  return std::make_shared<fcl::Convexd>(vertices, static_cast<int>(hull.triangles.size()), faces);
 }
 
 // A lower bound on the distance between obstacle `o` and any shape within `radius` of `centre`:
@@ -61,9 +72,10 @@ CollisionChecker::CollisionChecker(const Model& model, std::vector<Obstacle> obs
       case CollisionShape::Type::kBox: g = std::make_shared<fcl::Boxd>(s.size); break;
       case CollisionShape::Type::kCylinder: g = std::make_shared<fcl::Capsuled>(s.size.x(), s.size.z()); break;
       case CollisionShape::Type::kSphere: g = std::make_shared<fcl::Sphered>(s.size.x()); break;
+      case CollisionShape::Type::kConvex: g = fcl_convex(*s.hull); break;
     }
     fcl_->robot.push_back(std::make_unique<fcl::CollisionObjectd>(g));
-    radius_.push_back(bounding_radius(static_cast<int>(s.type), s.size));
+    radius_.push_back(bounding_radius(s));
   }
   centre_.assign(model.collisions.size(), Vec3::Zero());
   for (const auto& o : obstacles_) {
@@ -113,12 +125,17 @@ double CollisionChecker::pair_distance(int shape, int other, bool environment) c
   fcl::DistanceResultd result;
   const double d = fcl::distance(a, b, request, result);
   if (d > 0) return d;
+  // A hull's depth from libccd's MPR can be far off (2 m for a 0.13 m overlap with a thick
+  // slab): FCL's own GJK-EPA measures it (to 1e-3 against the box it was made of), though with
+  // the opposite sign of the primitives' solvers.
+  const bool hull = model_.collisions[shape].type == CollisionShape::Type::kConvex ||
+                    (!environment && model_.collisions[other].type == CollisionShape::Type::kConvex);
   fcl::CollisionRequestd creq(1, true);
-  creq.gjk_solver_type = fcl::GJKSolverType::GST_LIBCCD;
+  creq.gjk_solver_type = hull ? fcl::GJKSolverType::GST_INDEP : fcl::GJKSolverType::GST_LIBCCD;
   fcl::CollisionResultd cres;
   fcl::collide(a, b, creq, cres);
   if (!cres.isCollision()) return 0.0;  // touching
-  return -cres.getContact(0).penetration_depth;
+  return -std::fabs(cres.getContact(0).penetration_depth);
 }
 
 bool CollisionChecker::allowed(int shape, int obstacle) const {

@@ -4,7 +4,11 @@
 #include <tinyxml.h>
 #include <urdf_parser/urdf_parser.h>
 
+#include "mc/model/mesh_file.hpp"
+
 #include <Eigen/Eigenvalues>
+#include <cstdio>
+#include <filesystem>
 #include <fstream>
 #include <functional>
 #include <map>
@@ -14,6 +18,15 @@
 
 namespace mc {
 namespace {
+
+// A link lighter than this without collision geometry is a sensor or a frame, not a body part.
+constexpr double kMassWithoutShapeReported = 0.05;  // [kg]
+
+std::string fmt_mass(double kg) {
+  char buf[32];
+  std::snprintf(buf, sizeof(buf), "%.3g kg", kg);
+  return buf;
+}
 
 // urdfdom reports through console_bridge: collect its errors to put them into ours.
 class CollectErrors : public console_bridge::OutputHandler {
@@ -112,7 +125,7 @@ int axis_kind(const Vec3& a) {
   return 3;
 }
 
-Model build(const urdf::ModelInterface& urdf, const std::string& origin) {
+Model build(const urdf::ModelInterface& urdf, const std::string& origin, const std::string& urdf_dir) {
   Model model;
   model.name = urdf.getName();
   const urdf::LinkConstSharedPtr root = urdf.getRoot();
@@ -128,6 +141,7 @@ Model build(const urdf::ModelInterface& urdf, const std::string& origin) {
     Pose in_body;  // link frame in the body frame
   };
   std::vector<Item> stack{{root, 0, Pose::identity()}};
+  std::string without_shape;  // links with mass and no collision geometry
   Body base;
   base.link = root->name;
   model.bodies.push_back(base);
@@ -147,6 +161,7 @@ Model build(const urdf::ModelInterface& urdf, const std::string& origin) {
       in.inertia = c.R * I * c.R.transpose();
       merge_inertia(model.bodies[it.body].inertia, in);
     }
+    const size_t shapes_before = model.collisions.size();
     for (const auto& col : link.collision_array) {
       if (!col || !col->geometry) continue;
       CollisionShape s;
@@ -163,17 +178,30 @@ Model build(const urdf::ModelInterface& urdf, const std::string& origin) {
       } else if (g.type == urdf::Geometry::SPHERE) {
         const auto& sp = static_cast<const urdf::Sphere&>(g);
         s.type = CollisionShape::Type::kSphere, s.size = Vec3::Constant(sp.radius);
+      } else if (g.type == urdf::Geometry::MESH) {
+        const auto& mesh = static_cast<const urdf::Mesh&>(g);
+        const std::string where = origin + ": link '" + link.name + "': ";
+        try {
+          s.mesh = resolve_mesh_uri(mesh.filename, urdf_dir);
+          const auto vertices = read_mesh_vertices(s.mesh, Vec3(mesh.scale.x, mesh.scale.y, mesh.scale.z));
+          auto hull = std::make_shared<const ConvexHull>(convex_hull(vertices));
+          s.type = CollisionShape::Type::kConvex, s.size = hull->box_max - hull->box_min, s.hull = std::move(hull);
+        } catch (const DegenerateHull& e) {
+          model.warnings.push_back("link '" + link.name + "': collision mesh " + s.mesh + " is left out: " + e.what());
+          continue;
+        } catch (const ModelError& e) {
+          throw ModelError(where + "collision " + e.what());
+        }
       } else {
-        const std::string what = g.type == urdf::Geometry::MESH
-                                     ? "a collision mesh (" + static_cast<const urdf::Mesh&>(g).filename + ")"
-                                     : std::string("a collision geometry of unknown type");
-        model.warnings.push_back("link '" + link.name + "': " + what +
-                                 " is left out (boxes, cylinders and spheres only): planner, controller checks and "
-                                 "simulator do not see that part of the link");
+        model.warnings.push_back("link '" + link.name +
+                                 "': a collision geometry of unknown type is left out: planner, controller checks "
+                                 "and simulator do not see that part of the link");
         continue;
       }
       model.collisions.push_back(s);
     }
+    if (link.inertial && link.inertial->mass > kMassWithoutShapeReported && model.collisions.size() == shapes_before)
+      without_shape += (without_shape.empty() ? "" : ", ") + link.name + " (" + fmt_mass(link.inertial->mass) + ")";
     // Push children in reverse so that they are visited in urdfdom's order.
     for (auto c = link.child_joints.rbegin(); c != link.child_joints.rend(); ++c) {
       const urdf::Joint& j = **c;
@@ -220,6 +248,10 @@ Model build(const urdf::ModelInterface& urdf, const std::string& origin) {
       stack.push_back({child, joint.body, Pose::identity()});
     }
   }
+  if (!without_shape.empty())
+    model.notes.push_back("links with mass and no collision geometry: " + without_shape +
+                          ": planner, controller checks and simulator let them pass through everything (a joint "
+                          "housing inside its neighbours' shapes is harmless; a limb needs a <collision>)");
   for (const auto& b : model.bodies) model.subtree_mass.push_back(b.inertia.mass);
   for (int b = model.num_bodies() - 1; b > 0; --b) model.subtree_mass[model.bodies[b].parent] += model.subtree_mass[b];
   model.total_mass = model.subtree_mass[0];
@@ -229,12 +261,40 @@ Model build(const urdf::ModelInterface& urdf, const std::string& origin) {
 
 }  // namespace
 
-Model load_urdf_string(const std::string& xml, const std::string& origin) {
+Model load_urdf_string(const std::string& xml, const std::string& origin, const std::string& urdf_dir) {
   check_tree(xml, origin);
   std::string errors;
   const urdf::ModelInterfaceSharedPtr urdf = parse(xml, errors);
   if (!urdf) throw ModelError(origin + ": invalid URDF" + (errors.empty() ? "" : ": " + errors));
-  return build(*urdf, origin);
+  return build(*urdf, origin, urdf_dir);
+}
+
+std::string with_absolute_mesh_uris(const std::string& xml, const std::string& urdf_dir, const std::string& origin) {
+  TiXmlDocument doc;
+  doc.Parse(xml.c_str());
+  TiXmlElement* robot = doc.FirstChildElement("robot");
+  if (doc.Error() || !robot) return xml;  // load_urdf_string names what is wrong
+  bool changed = false;
+  for (TiXmlElement* l = robot->FirstChildElement("link"); l; l = l->NextSiblingElement("link"))
+    for (TiXmlElement* c = l->FirstChildElement("collision"); c; c = c->NextSiblingElement("collision")) {
+      TiXmlElement* g = c->FirstChildElement("geometry");
+      TiXmlElement* mesh = g ? g->FirstChildElement("mesh") : nullptr;
+      const char* uri = mesh ? mesh->Attribute("filename") : nullptr;
+      if (!uri) continue;
+      const char* name = l->Attribute("name");
+      try {
+        const std::string path = std::filesystem::absolute(resolve_mesh_uri(uri, urdf_dir)).lexically_normal().string();
+        mesh->SetAttribute("filename", "file://" + path);
+        changed = true;
+      } catch (const ModelError& e) {
+        throw ModelError(origin + ": link '" + (name ? name : "?") + "': collision " + e.what());
+      }
+    }
+  if (!changed) return xml;
+  TiXmlPrinter printer;
+  printer.SetIndent("  ");
+  doc.Accept(&printer);
+  return printer.CStr();
 }
 
 Model load_urdf_file(const std::string& path) {
@@ -242,7 +302,7 @@ Model load_urdf_file(const std::string& path) {
   if (!in) throw ModelError(path + ": cannot open the URDF file");
   std::stringstream text;
   text << in.rdbuf();
-  return load_urdf_string(text.str(), path);
+  return load_urdf_string(text.str(), path, std::filesystem::path(path).parent_path().string());
 }
 
 }  // namespace mc

@@ -24,6 +24,11 @@ void robot_primitives(const Model& model, const Data& data, int first_id, double
         p.type = RenderPrimitive::Type::kSphere;
         p.size = s.size + Vec3::Constant(padding);
         break;
+      case CollisionShape::Type::kConvex:  // its bounding box: a mesh link masks and occludes a little more
+        p.type = RenderPrimitive::Type::kBox;
+        p.pose.p = p.pose * (0.5 * (s.hull->box_min + s.hull->box_max));
+        p.size = s.size + Vec3::Constant(2 * padding);
+        break;
     }
     out.push_back(p);
   }

@@ -11,10 +11,12 @@
 // velocity, both in world axes, then the joint rates. nv = 6 + nq.
 #pragma once
 
+#include <memory>
 #include <stdexcept>
 #include <string>
 #include <vector>
 
+#include "mc/model/convex_hull.hpp"
 #include "mc/model/spatial.hpp"
 
 namespace mc {
@@ -60,14 +62,18 @@ struct Frame {
   Pose placement;  // body frame -> this frame
 };
 
-// Collision geometry from the URDF, attached to a body.
+// Collision geometry from the URDF, attached to a body. A mesh becomes its convex hull.
 struct CollisionShape {
-  enum class Type { kBox, kCylinder, kSphere };
+  enum class Type { kBox, kCylinder, kSphere, kConvex };
   std::string link;  // URDF link that carries it
   int body = 0;
   Pose placement;  // body frame -> shape frame (cylinder axis = local z)
   Type type = Type::kBox;
-  Vec3 size = Vec3::Zero();  // box: full extents; cylinder: (radius, radius, length); sphere: (r, r, r)
+  // box: full extents; cylinder: (radius, radius, length); sphere: (r, r, r);
+  // convex: the extents of the hull's bounds
+  Vec3 size = Vec3::Zero();
+  std::shared_ptr<const ConvexHull> hull;  // convex: vertices and faces in the shape frame
+  std::string mesh;                        // convex: the mesh file it was made of
 };
 
 class Model {
@@ -77,9 +83,13 @@ class Model {
   std::vector<Joint> joints;  // joints[b - 1] moves bodies[b]
   std::vector<Frame> frames;
   std::vector<CollisionShape> collisions;
-  // What the URDF has that the model leaves out (collision meshes), one sentence each: a service
-  // that loads a model reports them, so that nothing is dropped silently.
+  // What the URDF has that the model leaves out (a flat collision mesh, a geometry of unknown
+  // type), one sentence each: a service that loads a model reports them (DEGRADED), so that
+  // nothing is dropped silently.
   std::vector<std::string> warnings;
+  // What a user should know but need not fix (links with mass and no collision geometry, which
+  // pass through everything): the services that load a URDF file log them.
+  std::vector<std::string> notes;
   double total_mass = 0;
   std::vector<double> subtree_mass;  // mass of each body and all its descendants
   Vec3 gravity = Vec3(0, 0, -9.81);  // [m/s^2] world frame
