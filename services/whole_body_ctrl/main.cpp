@@ -87,7 +87,12 @@ mc::rt::ConfigSchema schema() {
   s.add("damping", 5.0, "[N m s/rad] of DAMPING", 0.0);
   s.add("max_com_error", 0.05, "[m] beyond this -> HOLD", 1e-4);
   s.add("max_interaction_error", 0.05, "[m] beyond this -> HOLD", 1e-4);
-  s.add("max_qp_residual", 5.0, "[N] residual of eq. (26) beyond this -> HOLD", 0.0);
+  s.add(
+      "max_qp_residual", 0.0,
+      "[N] residual of eq. (26) beyond this pauses the plan (0: residual_com_offset times the smallest CoM stiffness)",
+      0.0);
+  s.add("residual_com_offset", 0.005, "[m] CoM offset whose compliance force is the default max_qp_residual", 0.0);
+  s.add("max_residual_pause", 1.0, "[s] of state time with the residual beyond max_qp_residual -> HOLD", 0.0);
   s.add("max_plan_start_error", 0.03, "[m] a plan must start within this of the CoM", 1e-4);
   s.add("plan_blend_time", 2.0, "[s] from the current posture to a plan's first waypoint", 0.0, 60.0);
   s.add("fall.max_tilt", 1.0, "[rad] base tilt from the vertical beyond this -> FALLEN", 0.05, 3.2);
@@ -298,6 +303,8 @@ int run(Service& svc) {
   sc.max_com_error = cfg.get<double>("max_com_error");
   sc.max_interaction_error = cfg.get<double>("max_interaction_error");
   sc.max_qp_residual = cfg.get<double>("max_qp_residual");
+  sc.residual_com_offset = cfg.get<double>("residual_com_offset");
+  sc.max_residual_pause = cfg.get<double>("max_residual_pause");
   sc.max_plan_start_error = cfg.get<double>("max_plan_start_error");
   sc.plan_blend_time = cfg.get<double>("plan_blend_time");
   sc.max_tilt = cfg.get<double>("fall.max_tilt");

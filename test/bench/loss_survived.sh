@@ -1,14 +1,21 @@
 # The largest packet loss between the simulation and the controller (each way, two network
-# namespaces) at which the robot balances and absorbs a 40 N push (test_loss_netns): 5 % steps
-# up to 30 %, stopping at the first level it does not survive. Prints BENCH lines.
+# namespaces) that the robot survives (test_loss_netns), stopping at the first level it does not:
+#   control_loss_survived_balancing   balances and absorbs a 40 N push; 5 % steps up to 30 %
+#   control_loss_survived             climbs the paper's stairs from the scene's plan (about 3
+#                                     minutes in real time each); 10, 15, 20 %
+# Prints BENCH lines.
 set -uo pipefail
-survived=0
-for loss in 5 10 15 20 25 30; do
-  if MC_LOSS_PERCENT=$loss bash "$(dirname "$0")/../integration/netns_loss.sh" LossNetns.BalancesAndAbsorbsAPushOverALossyLink \
-    >/dev/null 2>&1; then
-    survived=$loss
-  else
-    break
-  fi
-done
-echo "BENCH control_loss_survived_balancing $survived %"
+largest() {  # TEST LEVEL...: the last level passed before the first failure
+  local test=$1 survived=0
+  shift
+  for loss in "$@"; do
+    if MC_LOSS_PERCENT=$loss bash "$(dirname "$0")/../integration/netns_loss.sh" "LossNetns.$test" >/dev/null 2>&1; then
+      survived=$loss
+    else
+      break
+    fi
+  done
+  echo "$survived"
+}
+echo "BENCH control_loss_survived_balancing $(largest BalancesAndAbsorbsAPushOverALossyLink 5 10 15 20 25 30) %"
+echo "BENCH control_loss_survived $(largest ClimbsThePaperStairsOverALossyLink 10 15 20) %"

@@ -72,7 +72,7 @@ TEST(BalanceClosedLoop, LiftsAFootAndPlacesItOnTheFirstStep) {
   EXPECT_EQ(r.failure, "");
   EXPECT_LT((r.final_left.p - l2.pose.p).norm(), 0.03);
   EXPECT_LT(r.max_slide, 0.01);
-  EXPECT_LT(r.max_qp_residual, SupervisorConfig{}.max_qp_residual);
+  EXPECT_LT(r.max_qp_residual, SupervisorConfig{}.residual_bound(BalanceGains{}));
 }
 
 TEST(BalanceClosedLoop, ClimbsThePaperStairsWithTheHandrail) {
@@ -94,7 +94,7 @@ TEST(BalanceClosedLoop, ClimbsThePaperStairsWithTheHandrail) {
   EXPECT_LT((r.final_left.p - steps[4].pose.p).norm(), 0.03);
   EXPECT_LT((r.final_right.p - steps[5].pose.p).norm(), 0.03);
   EXPECT_LT(r.max_slide, 0.01);  // issue #6: no contact sliding more than 1 cm (measured 6.8 mm)
-  EXPECT_LT(r.max_qp_residual, SupervisorConfig{}.max_qp_residual);
+  EXPECT_LT(r.max_qp_residual, SupervisorConfig{}.residual_bound(BalanceGains{}));
   std::printf("climb: %.1f s of motion, max slide %.4f m, max CoM error %.4f m\n", plan.duration, r.max_slide,
               r.max_com_error);
 }
@@ -121,7 +121,8 @@ TEST(BalanceClosedLoop, WalksOnTheFeetAloneWithinTheHoldLimitOfEq26) {
   const auto r = loop.follow(plan);
   EXPECT_FALSE(r.fell);
   EXPECT_EQ(r.failure, "");
-  EXPECT_LT(r.max_qp_residual, 0.2 * SupervisorConfig{}.max_qp_residual) << "at plan time " << r.max_qp_residual_time;
+  EXPECT_LT(r.max_qp_residual, 0.2 * SupervisorConfig{}.residual_bound(BalanceGains{}))
+      << "at plan time " << r.max_qp_residual_time;
   EXPECT_LT((r.final_left.p - steps[2].pose.p).norm(), 0.03);
   EXPECT_LT((r.final_right.p - steps[3].pose.p).norm(), 0.03);
   EXPECT_LT(r.max_slide, 0.01);
@@ -153,7 +154,7 @@ TEST(BalanceClosedLoop, ClimbsTheBuildingStairsWithTheHandrail) {
   EXPECT_LT((r.final_left.p - steps[4].pose.p).norm(), 0.03);
   EXPECT_LT((r.final_right.p - steps[5].pose.p).norm(), 0.03);
   EXPECT_LT(r.max_slide, 0.01);  // issue #6 (measured 1.3 mm)
-  EXPECT_LT(r.max_qp_residual, SupervisorConfig{}.max_qp_residual);
+  EXPECT_LT(r.max_qp_residual, SupervisorConfig{}.residual_bound(BalanceGains{}));
   std::printf("building climb: %.1f s of motion, max slide %.4f m, max CoM error %.4f m\n", plan.duration, r.max_slide,
               r.max_com_error);
 }

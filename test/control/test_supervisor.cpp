@@ -325,32 +325,76 @@ TEST(Supervisor, HoldsWhenTheCoMErrorExceedsItsBound) {
   EXPECT_EQ(s.supervisor.mode(), ControlMode::kFollowing);
 }
 
-// A 30 N push for 0.15 s (0.1 s stays within the bound) in single support that the one sole
-// cannot resist within its CoP rectangle and friction cone: eq. (26) leaves a residual (the plan alone leaves none,
-// 1e-12 N), and beyond max_qp_residual the plan is held. The CoM bound is opened so that only the QP rule acts.
+// Pushes in single support that the one sole cannot resist within its CoP rectangle and
+// friction cone: eq. (26) leaves a residual (the plan alone leaves none, 1e-12 N). The CoM
+// bound is opened so that only the QP rule acts.
+struct ResidualRun {
+  bool pushed = false;
+  double worst_before = 0, worst_after = 0;  // [N] residual before and after the push began
+  int ticks_beyond = 0;                      // ticks with a residual beyond max_qp_residual
+};
+
+// Follows the first-step plan, pushes for `duration` once in single support, and runs until
+// the plan is held, is done, or `ticks` after the push.
+ResidualRun push_in_single_support(SupervisedLoop& s, double force, double duration, int ticks) {
+  ResidualRun r;
+  const SequencePlan plan = first_step_plan(s.loop);
+  EXPECT_TRUE(plan.ok) << plan.message;
+  EXPECT_EQ(s.supervisor.follow(plan, 1), "");
+  for (int i = 0; i < 30000 && s.supervisor.mode() == ControlMode::kFollowing && (!r.pushed || ticks-- > 0); ++i) {
+    const ControlTick& t = s.tick();
+    double& worst = r.pushed ? r.worst_after : r.worst_before;
+    worst = std::max(worst, t.output->qp_residual);
+    if (r.pushed && t.output->qp_residual > SupervisorConfig{}.residual_bound(BalanceGains{})) ++r.ticks_beyond;
+    if (!r.pushed && t.reference->balancing.size() == 1) {
+      s.loop.sim.push(0, Vec3(0, force, 0), Vec3::Zero(), duration);
+      r.pushed = true;
+    }
+  }
+  return r;
+}
+
+bool changed_to(const SupervisedLoop& s, const std::string& part) {
+  for (const auto& c : s.changes)
+    if (contains(c, part)) return true;
+  return false;
+}
+
+// A 30 N push for 0.13 s leaves a residual beyond the bound (7.5 N) for tenths of a second (up
+// to 14 N): the plan
+// pauses, the robot settles on the reference of that instant, and the plan goes on to its end
+// (holding at the residual's first tick, as the supervisor did, stopped it).
+TEST(Supervisor, PausesThePlanThroughAResidualAndResumesIt) {
+  SupervisorConfig config;
+  config.max_com_error = 1.0, config.max_interaction_error = 1.0;
+  SupervisedLoop s("stairs_paper", config);
+  ASSERT_TRUE(s.run(100));
+  const ResidualRun r = push_in_single_support(s, 30, 0.13, 30000);
+  ASSERT_TRUE(r.pushed) << "the plan has no single support";
+  EXPECT_LT(r.worst_before, 1e-6);
+  EXPECT_GT(r.ticks_beyond, 100) << "the push must leave a residual beyond the bound";
+  EXPECT_TRUE(changed_to(s, "paused at")) << s.changes.back();
+  EXPECT_TRUE(changed_to(s, "force distribution (26) cannot produce the compliance wrench: residual "));
+  EXPECT_TRUE(changed_to(s, "once the residual of (26) was back within its bound"));
+  EXPECT_EQ(s.supervisor.mode(), ControlMode::kFollowing) << s.supervisor.message();
+  EXPECT_TRUE(s.supervisor.follower()->finished()) << "the plan did not go on to its end";
+  EXPECT_TRUE(s.run(1000)) << "fell";
+}
+
+// A push that lasts (30 N for 3 s) leaves the residual beyond its bound while the plan is
+// paused: after max_residual_pause the plan is held, and the robot stands.
 TEST(Supervisor, HoldsWhenTheForceDistributionCannotMeetTheCompliance) {
   SupervisorConfig config;
   config.max_com_error = 1.0, config.max_interaction_error = 1.0;
   SupervisedLoop s("stairs_paper", config);
   ASSERT_TRUE(s.run(100));
-  const SequencePlan plan = first_step_plan(s.loop);
-  ASSERT_TRUE(plan.ok) << plan.message;
-  ASSERT_EQ(s.supervisor.follow(plan, 1), "");
-  bool pushed = false;
-  double worst_before = 0;
-  for (int i = 0; i < 20000 && s.supervisor.mode() == ControlMode::kFollowing; ++i) {
-    const ControlTick& t = s.tick();
-    if (!pushed) worst_before = std::max(worst_before, t.output->qp_residual);
-    if (!pushed && t.reference->balancing.size() == 1) {
-      s.loop.sim.push(0, Vec3(0, 30, 0), Vec3::Zero(), 0.15);
-      pushed = true;
-    }
-  }
-  ASSERT_TRUE(pushed) << "the plan has no single support";
-  EXPECT_LT(worst_before, 1e-6);
+  const ResidualRun r = push_in_single_support(s, 30, 3.0, 30000);
+  ASSERT_TRUE(r.pushed) << "the plan has no single support";
   ASSERT_EQ(s.supervisor.mode(), ControlMode::kHold) << s.supervisor.message();
-  EXPECT_TRUE(contains(s.changes.back(), "force distribution (26) cannot produce the compliance wrench: residual 5."))
+  EXPECT_TRUE(contains(s.changes.back(), "force distribution (26) cannot produce the compliance wrench: residual "))
       << s.changes.back();
+  EXPECT_TRUE(contains(s.changes.back(), " s (at most 1.00)")) << s.changes.back();
+  EXPECT_GE(r.ticks_beyond, 1000);
   EXPECT_TRUE(s.run(3000)) << "fell while holding; " << s.changes.back();
 }
 

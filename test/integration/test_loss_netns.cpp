@@ -103,7 +103,9 @@ TEST(LossNetns, ClimbsThePaperStairsOverALossyLink) {
     mc::contact_plan_request_t r{};
     r.request_id = attempt, r.mode = mc::contact_plan_request_t::FROM_SCENE, r.seed = 1;
     s.lcm.publish(mc::channels::CONTACT_PLAN_REQUEST, &r);
-    ASSERT_TRUE(s.wait([&] { return s.plan.request_id == attempt; }, 60)) << "no answer";
+    // the plan is large (hundreds of kB in many fragments): over the lossy link its multicast
+    // copy can be lost like any packet; ask again
+    if (!s.wait([&] { return s.plan.request_id == attempt; }, 30)) continue;
     planned = s.plan.status == mc::whole_body_plan_t::OK;
     if (!planned) s.listen(0.5);
   }

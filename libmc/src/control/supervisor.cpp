@@ -31,7 +31,11 @@ const char* to_string(ControlMode mode) {
 }
 
 Supervisor::Supervisor(const Model& model, SupervisorConfig config, BalanceGains gains)
-    : model_(model), config_(std::move(config)), controller_(model, gains), data_(model) {
+    : model_(model),
+      config_(std::move(config)),
+      controller_(model, gains),
+      data_(model),
+      residual_bound_(config_.residual_bound(gains)) {
   if (config_.feet.empty()) throw std::invalid_argument("supervisor: no feet to balance on");
   for (const auto& f : config_.feet)
     if (model_.frame_index(f) < 0) throw std::invalid_argument("supervisor: no frame '" + f + "' in " + model_.name);
@@ -110,6 +114,7 @@ std::string Supervisor::resume(const SequencePlan& plan, int64_t id) {
 
 void Supervisor::take_over(const SequencePlan& plan, int64_t id, const std::string& message) {
   follower_ = std::make_unique<PlanFollower>(model_, start_from(model_, plan, current_, config_.plan_blend_time));
+  residual_since_ = -1;
   // the controller's workspace for every shape of reference the plan will give it, now rather
   // than at a tick: at each waypoint and half-way to the next (load ramps)
   PlanReference ahead(model_, follower_->reference().plan());
@@ -157,11 +162,27 @@ std::string Supervisor::fallen(const Data& data) const {
   return "";
 }
 
-void Supervisor::check_tracking(const BalanceOutput& out) {
+void Supervisor::check_tracking(const BalanceOutput& out, double time) {
   std::string why;
-  if (!out.ok() && out.qp_residual > config_.max_qp_residual)
-    why = "force distribution (26) cannot produce the compliance wrench: residual " + fmt("%.1f", out.qp_residual) +
-          " N (at most " + fmt("%.1f", config_.max_qp_residual) + ")" + (out.message.empty() ? "" : ": " + out.message);
+  if (!out.ok() && out.qp_residual > residual_bound_) {
+    const std::string residual = "force distribution (26) cannot produce the compliance wrench: residual " +
+                                 fmt("%.1f", out.qp_residual) + " N (at most " + fmt("%.1f", residual_bound_) + ")" +
+                                 (out.message.empty() ? "" : ": " + out.message);
+    if (residual_since_ < 0) residual_since_ = time;
+    if (time - residual_since_ > config_.max_residual_pause) {
+      why = residual + " for " + fmt("%.2f", time - residual_since_) + " s (at most " +
+            fmt("%.2f", config_.max_residual_pause) + ")";
+    } else if (config_.plan_pause > 0 && !follower_->finished()) {
+      if (!follower_->paused())
+        set_mode(mode_, "plan " + std::to_string(plan_id_) + " paused at " + fmt("%.3f", follower_->time()) +
+                            " s: " + residual);
+      follower_->pause(true);
+      pause_cause_ = "once the residual of (26) was back within its bound";
+      resume_time_ = std::max(resume_time_, time + config_.plan_pause);
+    }
+  } else {
+    residual_since_ = -1;
+  }
   if (out.com_error.norm() > config_.max_com_error) why = "CoM error " + fmt("%.3f", out.com_error.norm()) + " m";
   if (out.max_interaction_error > config_.max_interaction_error)
     why = "interaction error " + fmt("%.3f", out.max_interaction_error) + " m";
@@ -201,6 +222,7 @@ const ControlTick& Supervisor::tick(double time, const Configuration& config, co
       if (!follower_->paused())
         what = "; plan " + std::to_string(plan_id_) + " paused at " + fmt("%.3f", follower_->time()) + " s";
       follower_->pause(true);
+      pause_cause_ = "after a late state";
       resume_time_ = time + config_.plan_pause;  // a later late state extends the pause
     }
     set_mode(ControlMode::kDamping, "state " + fmt("%.1f", gap * 1e3) + " ms after the previous one (at most " +
@@ -225,7 +247,7 @@ const ControlTick& Supervisor::tick(double time, const Configuration& config, co
   if (follower_ && follower_->paused() && time >= resume_time_) {
     follower_->pause(false);
     set_mode(ControlMode::kFollowing, "plan " + std::to_string(plan_id_) + " resumed at " +
-                                          fmt("%.3f", follower_->time()) + " s after a late state");
+                                          fmt("%.3f", follower_->time()) + " s " + pause_cause_);
   }
   tick_.reference = &stance_;
   if (follower_) {
@@ -244,7 +266,7 @@ const ControlTick& Supervisor::tick(double time, const Configuration& config, co
   }
   tick_.output = &out;
   tick_.tau = out.tau;
-  if (follower_ && !follower_->holding()) check_tracking(out);
+  if (follower_ && !follower_->holding()) check_tracking(out, time);
   if (follower_ && follower_->finished() && mode_ == ControlMode::kFollowing)
     set_mode(ControlMode::kFollowing, "plan " + std::to_string(plan_id_) + " done; holding its final stance");
   return tick_;

@@ -4,9 +4,9 @@
 //   BALANCING  both feet balancing, holding the stance the robot was in when the state started
 //   FOLLOWING  a plan, in plan time; its final stance is held once it is done
 //   HOLD       plan time frozen: the force distribution (26) left a residual beyond
-//              max_qp_residual, or the CoM or an interaction end effector is off by more than
-//              its bound. The robot balances on the contacts of that instant; a new plan may
-//              take over.
+//              max_qp_residual for max_residual_pause with the plan paused, or the CoM or an
+//              interaction end effector is off by more than its bound. The robot balances on the contacts of that
+//              instant; a new plan may take over.
 //   FALLEN     the base tilted beyond max_tilt, or the CoM sank below min_com_height_ratio of its
 //              height over the soles when the stance was taken: joint damping only, plans
 //              refused, until the state's clock goes back (a reset) and the stance is taken again
@@ -46,11 +46,20 @@ struct SupervisorConfig {
   double damping = 5.0;                 // [N m s/rad]
   double max_com_error = 0.05;          // [m]
   double max_interaction_error = 0.05;  // [m]
-  double max_qp_residual = 5.0;         // [N]
-  double max_plan_start_error = 0.03;   // [m] CoM of the plan's first waypoint to the robot's
-  double plan_blend_time = 2.0;         // [s] see start_from()
-  double max_tilt = 1.0;                // [rad] of the base's z axis from the vertical: fallen
-  double min_com_height_ratio = 0.5;    // CoM over the lowest sole below this share of the stance's: fallen
+  // [N] a residual of (26) beyond this pauses the plan; 0: the residual that would displace the
+  // CoM by residual_com_offset against the CoM compliance, residual_com_offset * min(K_t)
+  // (7.5 N for the default 1500 N/m: 0.7 % of TORO's weight)
+  double max_qp_residual = 0;
+  double residual_com_offset = 0.005;  // [m]
+  double max_residual_pause = 1.0;     // [s] of state time with the residual beyond it: HOLD
+  double max_plan_start_error = 0.03;  // [m] CoM of the plan's first waypoint to the robot's
+  double plan_blend_time = 2.0;        // [s] see start_from()
+  double max_tilt = 1.0;               // [rad] of the base's z axis from the vertical: fallen
+  double min_com_height_ratio = 0.5;   // CoM over the lowest sole below this share of the stance's: fallen
+
+  double residual_bound(const BalanceGains& gains) const {
+    return max_qp_residual > 0 ? max_qp_residual : residual_com_offset * gains.com_stiffness.minCoeff();
+  }
 };
 
 // What one tick commands.
@@ -92,7 +101,7 @@ class Supervisor {
  private:
   void set_mode(ControlMode mode, const std::string& why);
   void take_stance(const Configuration& config);
-  void check_tracking(const BalanceOutput& out);
+  void check_tracking(const BalanceOutput& out, double time);
   std::string refusal(const SequencePlan& plan) const;  // why no plan can be taken over, "" when it can
   void take_over(const SequencePlan& plan, int64_t id, const std::string& message);
   std::string fallen(const Data& data) const;  // why the robot has fallen, "" when it has not
@@ -109,7 +118,10 @@ class Supervisor {
   double stance_com_height_ = 0;  // [m] CoM over the lowest sole when the stance was taken
   bool has_time_ = false;
   double last_time_ = 0;
-  double resume_time_ = 0;  // [s] state time at which a paused plan goes on
+  double resume_time_ = 0;      // [s] state time at which a paused plan goes on
+  double residual_bound_ = 0;   // [N] SupervisorConfig::residual_bound
+  double residual_since_ = -1;  // [s] state time since which the residual is beyond max_qp_residual (-1: it is not)
+  std::string pause_cause_;     // what the plan is paused for
   Configuration current_;
   ControlMode mode_ = ControlMode::kIdle;
   std::string message_ = "waiting for the first state";
