@@ -326,8 +326,7 @@ TEST(Supervisor, HoldsWhenTheCoMErrorExceedsItsBound) {
 }
 
 // Pushes in single support that the one sole cannot resist within its CoP rectangle and
-// friction cone: eq. (26) leaves a residual (the plan alone leaves none, 1e-12 N). The CoM
-// bound is opened so that only the QP rule acts.
+// friction cone: eq. (26) leaves a residual (the plan alone leaves none, 1e-12 N).
 struct ResidualRun {
   bool pushed = false;
   double worst_before = 0, worst_after = 0;  // [N] residual before and after the push began
@@ -338,6 +337,7 @@ struct ResidualRun {
 // the plan is held, is done, or `ticks` after the push.
 ResidualRun push_in_single_support(SupervisedLoop& s, double force, double duration, int ticks) {
   ResidualRun r;
+  EXPECT_TRUE(s.run(100)) << "fell standing";
   const SequencePlan plan = first_step_plan(s.loop);
   EXPECT_TRUE(plan.ok) << plan.message;
   EXPECT_EQ(s.supervisor.follow(plan, 1), "");
@@ -354,6 +354,13 @@ ResidualRun push_in_single_support(SupervisedLoop& s, double force, double durat
   return r;
 }
 
+// The CoM and interaction bounds opened, so that only the QP rule acts.
+SupervisorConfig only_the_qp_rule() {
+  SupervisorConfig c;
+  c.max_com_error = 1.0, c.max_interaction_error = 1.0;
+  return c;
+}
+
 bool changed_to(const SupervisedLoop& s, const std::string& part) {
   for (const auto& c : s.changes)
     if (contains(c, part)) return true;
@@ -361,14 +368,10 @@ bool changed_to(const SupervisedLoop& s, const std::string& part) {
 }
 
 // A 30 N push for 0.13 s leaves a residual beyond the bound (7.5 N) for tenths of a second (up
-// to 14 N): the plan
-// pauses, the robot settles on the reference of that instant, and the plan goes on to its end
-// (holding at the residual's first tick, as the supervisor did, stopped it).
+// to 14 N): the plan pauses, the robot settles on the reference of that instant, and the plan
+// goes on to its end (holding at the residual's first tick, as the supervisor did, stopped it).
 TEST(Supervisor, PausesThePlanThroughAResidualAndResumesIt) {
-  SupervisorConfig config;
-  config.max_com_error = 1.0, config.max_interaction_error = 1.0;
-  SupervisedLoop s("stairs_paper", config);
-  ASSERT_TRUE(s.run(100));
+  SupervisedLoop s("stairs_paper", only_the_qp_rule());
   const ResidualRun r = push_in_single_support(s, 30, 0.13, 30000);
   ASSERT_TRUE(r.pushed) << "the plan has no single support";
   EXPECT_LT(r.worst_before, 1e-6);
@@ -384,10 +387,7 @@ TEST(Supervisor, PausesThePlanThroughAResidualAndResumesIt) {
 // A push that lasts (30 N for 3 s) leaves the residual beyond its bound while the plan is
 // paused: after max_residual_pause the plan is held, and the robot stands.
 TEST(Supervisor, HoldsWhenTheForceDistributionCannotMeetTheCompliance) {
-  SupervisorConfig config;
-  config.max_com_error = 1.0, config.max_interaction_error = 1.0;
-  SupervisedLoop s("stairs_paper", config);
-  ASSERT_TRUE(s.run(100));
+  SupervisedLoop s("stairs_paper", only_the_qp_rule());
   const ResidualRun r = push_in_single_support(s, 30, 3.0, 30000);
   ASSERT_TRUE(r.pushed) << "the plan has no single support";
   ASSERT_EQ(s.supervisor.mode(), ControlMode::kHold) << s.supervisor.message();

@@ -14,24 +14,8 @@
 namespace mc {
 namespace {
 
-namespace fs = std::filesystem;
-
-Model one_body(const std::string& geometry, const std::string& dir) {
-  return load_urdf_string(R"(<robot name="block"><link name="base"><inertial><mass value="5"/>
-      <inertia ixx="0.1" iyy="0.1" izz="0.1" ixy="0" ixz="0" iyz="0"/></inertial>
-      <collision><origin xyz="0.02 0 0" rpy="0 0 0.3"/><geometry>)" +
-                              geometry + "</geometry></collision></link></robot>",
-                          "block.urdf", dir);
-}
-
 TEST(MeshCollision, ABoxMeshIsAsFarFromObstaclesAsTheBox) {
-  const fs::path dir = fs::temp_directory_path() / ("mc_mesh_collision_" + std::to_string(::getpid()));
-  fs::create_directories(dir);
-  const Vec3 half(0.1, 0.05, 0.15);
-  testing::write_binary_stl((dir / "block.stl").string(), testing::box_mesh(half));
-  const Model mesh = one_body(R"(<mesh filename="block.stl"/>)", dir.string());
-  const Model box = one_body("<box size=\"0.2 0.1 0.3\"/>", dir.string());
-  fs::remove_all(dir);
+  const auto [mesh, box] = testing::mesh_and_box_blocks(Vec3(0.1, 0.05, 0.15), R"(xyz="0.02 0 0" rpy="0 0 0.3")");
   ASSERT_EQ(mesh.collisions.at(0).type, CollisionShape::Type::kConvex);
 
   std::vector<Obstacle> obstacles(3);

@@ -12,16 +12,6 @@
 namespace mc {
 namespace {
 
-namespace fs = std::filesystem;
-
-Model block(const std::string& geometry, const std::string& dir) {
-  return load_urdf_string(R"(<robot name="block"><link name="base"><inertial><mass value="5"/>
-      <inertia ixx="0.05" iyy="0.05" izz="0.05" ixy="0" ixz="0" iyz="0"/></inertial>
-      <collision><geometry>)" +
-                              geometry + "</geometry></collision></link></robot>",
-                          "block.urdf", dir);
-}
-
 Scene ground() {
   Scene s;
   SceneShape g;
@@ -44,13 +34,8 @@ double rest_height(const Model& m, Vec3& velocity) {
 }
 
 TEST(SimMeshes, ABoxMeshRestsOnAFaceAsTheBoxDoes) {
-  const fs::path dir = fs::temp_directory_path() / ("mc_sim_mesh_" + std::to_string(::getpid()));
-  fs::create_directories(dir);
   const Vec3 half(0.15, 0.1, 0.05);
-  testing::write_binary_stl((dir / "block.stl").string(), testing::box_mesh(half));
-  const Model mesh = block(R"(<mesh filename="block.stl"/>)", dir.string());
-  const Model box = block("<box size=\"0.3 0.2 0.1\"/>", dir.string());
-  fs::remove_all(dir);
+  const auto [mesh, box] = testing::mesh_and_box_blocks(half);
   ASSERT_EQ(mesh.collisions.at(0).type, CollisionShape::Type::kConvex);
   Vec3 v_mesh, v_box;
   const double z_mesh = rest_height(mesh, v_mesh), z_box = rest_height(box, v_box);

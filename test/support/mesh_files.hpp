@@ -5,10 +5,15 @@
 #include <array>
 #include <cstdint>
 #include <fstream>
+#include <sstream>
 #include <string>
 #include <vector>
 
 #include <Eigen/Core>
+#include <filesystem>
+#include <utility>
+
+#include "mc/model/urdf_loader.hpp"
 
 namespace mc::testing {
 
@@ -95,6 +100,32 @@ inline void write_dae(const std::string& path, const TriangleMesh& m, const Eige
   <scene><instance_visual_scene url="#scene"/></scene>
 </COLLADA>
 )";
+}
+
+// A one-body robot, a 5 kg block of half extents `half` (its inertia that of the solid box),
+// twice: its collision geometry a box mesh (an STL written to a temporary directory, removed
+// again) and the same box as a <box>, both placed by `origin` (URDF <origin> attributes).
+inline std::pair<Model, Model> mesh_and_box_blocks(const Eigen::Vector3d& half, const std::string& origin = "") {
+  namespace fs = std::filesystem;
+  const fs::path dir = fs::temp_directory_path() / ("mc_block_" + std::to_string(::getpid()));
+  fs::create_directories(dir);
+  write_binary_stl((dir / "block.stl").string(), box_mesh(half));
+  const Eigen::Vector3d d = 2 * half;
+  const double m = 5;
+  auto robot = [&](const std::string& geometry) {
+    std::ostringstream xml;
+    xml << "<robot name=\"block\"><link name=\"base\"><inertial><mass value=\"" << m << "\"/><inertia ixx=\""
+        << m / 12 * (d.y() * d.y() + d.z() * d.z()) << "\" iyy=\"" << m / 12 * (d.x() * d.x() + d.z() * d.z())
+        << "\" izz=\"" << m / 12 * (d.x() * d.x() + d.y() * d.y())
+        << "\" ixy=\"0\" ixz=\"0\" iyz=\"0\"/></inertial><collision><origin " << origin << "/><geometry>" << geometry
+        << "</geometry></collision></link></robot>";
+    return load_urdf_string(xml.str(), "block.urdf", dir.string());
+  };
+  std::ostringstream box;
+  box << "<box size=\"" << d.x() << " " << d.y() << " " << d.z() << "\"/>";
+  std::pair<Model, Model> out{robot("<mesh filename=\"block.stl\"/>"), robot(box.str())};
+  fs::remove_all(dir);
+  return out;
 }
 
 }  // namespace mc::testing
