@@ -17,5 +17,7 @@ largest() {  # TEST LEVEL...: the last level passed before the first failure
   done
   echo "$survived"
 }
-echo "BENCH control_loss_survived_balancing $(largest BalancesAndAbsorbsAPushOverALossyLink 5 10 15 20 25 30) %"
-echo "BENCH control_loss_survived $(largest ClimbsThePaperStairsOverALossyLink 10 15 20) %"
+balancing=$(largest BalancesAndAbsorbsAPushOverALossyLink 5 10 15 20 25 30)
+echo "BENCH control_loss_survived_balancing $balancing %"
+climb=$(largest ClimbsThePaperStairsOverALossyLink 10 15 20)
+echo "BENCH control_loss_survived $climb %"

@@ -101,7 +101,8 @@ set -e
 grep -q "No tests were found" "$TMP/ci.txt" || fail "unexpected .ci/run output: $(cat "$TMP/ci.txt")"
 pass ".ci/run fails when the tests fail"
 
-# A collision mesh the model leaves out is reported on MC_STATUS, not dropped silently.
+# Collision meshes: a missing one stops model_publisher with an error naming link and URI; one
+# without volume is left out and reported on MC_STATUS (DEGRADED), not dropped silently.
 cat >"$TMP/mesh.urdf" <<'URDF'
 <robot name="meshy">
   <link name="base"><inertial><mass value="1"/><inertia ixx="0.1" iyy="0.1" izz="0.1" ixy="0" ixz="0" iyz="0"/></inertial></link>
@@ -112,14 +113,40 @@ cat >"$TMP/mesh.urdf" <<'URDF'
 </robot>
 URDF
 printf 'urdf: %s\nrate: 5\n' "$TMP/mesh.urdf" >"$TMP/mesh.yaml"
-"$MODEL_PUBLISHER" --name meshy_publisher --config "$TMP/mesh.yaml" >"$TMP/mesh.out" 2>&1 &
+status_of() {  # NAME: its line of `mc_tool status`, waiting for its heartbeat
+  local line="" i
+  for i in $(seq 1 20); do
+    line=$("$MC_TOOL" status --timeout 0.5 2>/dev/null | grep "^$1 " || true)
+    [ -n "$line" ] && break
+  done
+  echo "$line"
+}
+set +e
+timeout 10 "$MODEL_PUBLISHER" --name missing_mesh --config "$TMP/mesh.yaml" >"$TMP/missing.out" 2>&1
+rc=$?
+set -e
+[ "$rc" != 0 ] && [ "$rc" != 124 ] || fail "model_publisher with a missing collision mesh exited $rc"
+grep -q "ERROR .*link 'arm': collision mesh 'package://meshy/arm.stl': package 'meshy' not found" "$TMP/missing.out" ||
+  fail "a missing collision mesh was not an error: $(cat "$TMP/missing.out")"
+pass "a missing collision mesh is an error naming link and URI"
+# package://meshy is the directory meshy beside the URDF; its arm.stl a flat square
+mkdir -p "$TMP/meshy"
+{
+  echo "solid flat"
+  for t in "0 0 0;1 0 0;0 1 0" "1 0 0;1 1 0;0 1 0"; do
+    echo " facet normal 0 0 1"
+    echo "  outer loop"
+    IFS=';' read -r -a v <<<"$t"
+    for p in "${v[@]}"; do echo "   vertex $p"; done
+    echo "  endloop"
+    echo " endfacet"
+  done
+  echo "endsolid flat"
+} >"$TMP/meshy/arm.stl"
+"$MODEL_PUBLISHER" --name flat_mesh --config "$TMP/mesh.yaml" >"$TMP/flat.out" 2>&1 &
 PIDS+=($!)
-line=""
-for i in $(seq 1 20); do
-  line=$("$MC_TOOL" status --timeout 0.5 2>/dev/null | grep "^meshy_publisher " || true)
-  [ -n "$line" ] && break
-done
-echo "$line" | grep -q "degraded .*link 'arm': a collision mesh (package://meshy/arm.stl) is left out" ||
-  fail "a collision mesh was not reported: ${line:-no heartbeat} $(cat "$TMP/mesh.out")"
+line=$(status_of flat_mesh)
+echo "$line" | grep -q "degraded .*link 'arm': collision mesh .*arm.stl is left out: the points span no volume" ||
+  fail "a flat collision mesh was not reported: ${line:-no heartbeat} $(cat "$TMP/flat.out")"
 pass "a collision mesh left out is reported: link 'arm'"
 

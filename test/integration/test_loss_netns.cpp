@@ -51,15 +51,19 @@ struct Stack : mc::testing::PipelineClient {
                                  write("sim", "urdf: " + config + "/robots/toro/toro.urdf\nscene: " + config +
                                                   "/scenes/stairs_paper.yaml\nmode: realtime\n")})};
   Stack() : PipelineClient(kUrl) {}
-  // The controller balancing, then the scene's stance taken again with it running.
+  // The controller running, then the scene's stance taken again with it: the robot may have
+  // fallen before (the simulation runs in real time, and the model reaches the controller over
+  // the lossy link), and a fallen controller balances again only after a reset.
   bool start() {
     mc::sim_command_t reset{};
     reset.command = mc::sim_command_t::RESET;
     reset.base_pose.orientation[0] = 1;
-    if (!wait([&] { return statuses > 0 && status.mode == mc::controller_status_t::BALANCING; }, 20)) return false;
+    if (!wait([&] { return statuses > 0; }, 20)) return false;
     lcm.publish(mc::channels::SIM_COMMAND, &reset);
     if (!wait([&] { return state.utime > 0 && state.utime < 500000; }, 5)) return false;
-    listen(2.0);  // standing
+    if (!wait([&] { return status.mode == mc::controller_status_t::BALANCING; }, 5)) return false;
+    fallen = held = false;  // before the reset does not count
+    listen(2.0);            // standing
     return !fallen;
   }
   double com_error() const {
