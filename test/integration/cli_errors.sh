@@ -24,7 +24,10 @@ out=$(MC_STATE_DIR="$TMP/state" "$MC" logs nosuch 2>&1)
 set -e
 echo "$out" | grep -q "no log for 'nosuch' in $TMP/state/logs; services with a log: none (scripts/mc up first)" ||
   fail "mc logs nosuch: $out"
-"$MC_TOOL" --help | grep -q "logdump FILE" || fail "mc_tool --help does not describe its commands"
+# (the help captured first: grep -q exits at its match, and under pipefail a writer still
+# writing would fail the pipeline with SIGPIPE)
+help=$("$MC_TOOL" --help)
+grep -q "logdump FILE" <<<"$help" || fail "mc_tool --help does not describe its commands"
 "$MC_TOOL" frobnicate 2>/dev/null && fail "mc_tool accepted an unknown command"
 pass "mc help, an unknown command named, a bad --speed, an unknown service's log, mc_tool --help"
 
@@ -55,7 +58,8 @@ set +e
 rc=$?
 set -e
 [ "$rc" = 2 ] || fail "an unknown flag exited $rc, not 2"
-"$MODEL_PUBLISHER" --help | grep -q "rate (a number" || fail "--help does not list the config keys"
+help=$("$MODEL_PUBLISHER" --help)
+grep -q "rate (a number" <<<"$help" || fail "--help does not list the config keys"
 pass "service start-up errors name the file, the key and the flag"
 
 # bullet_sim: a broken scene file names the entry, and the process exits with an error.
@@ -78,7 +82,8 @@ pass "bullet_sim start-up errors name the scene entry and the key"
 
 # whole_body_ctrl: balance gains are configuration, checked at start with the key named.
 WHOLE_BODY_CTRL=${WHOLE_BODY_CTRL:?}
-"$WHOLE_BODY_CTRL" --help | grep -q "gains.com_stiffness (a list of numbers, default \[1500, 1500, 3000\])" ||
+help=$("$WHOLE_BODY_CTRL" --help)
+grep -q "gains.com_stiffness (a list of numbers, default \[1500, 1500, 3000\])" <<<"$help" ||
   fail "whole_body_ctrl --help does not list the balance gains"
 for bad in "gains: {com_stiffness: [1500, 1500]}" "gains: {hip_damping: [40, -1, 30]}"; do
   printf '%s\n' "$bad" >"$TMP/wbc.yaml"
