@@ -66,6 +66,19 @@ struct Stack : mc::testing::PipelineClient {
     listen(2.0);            // standing
     return !fallen;
   }
+  // Over 2 s the link loses packets: that share of the 1 kHz states (one per ms of simulated
+  // time) is missing on this side; binomial, n states at loss p: standard deviation
+  // sqrt(n p (1 - p)). A figure at a loss that is not in effect would measure nothing.
+  void expect_the_loss_in_effect() {
+    const int before = states;
+    const int64_t t0 = state.utime;
+    listen(2.0);
+    const double p = std::atof(std::getenv("MC_LOSS_PERCENT") ? std::getenv("MC_LOSS_PERCENT") : "0") / 100.0;
+    const double sent = static_cast<double>(state.utime - t0) / 1000.0;
+    const double lost = sent - (states - before);
+    EXPECT_GT(sent, 1000.0) << "the simulation is not running in real time";
+    EXPECT_NEAR(lost, sent * p, 5 * std::sqrt(sent * p * (1 - p)) + 2) << "the drop rule is not in effect";
+  }
   double com_error() const {
     return std::sqrt(status.com_error[0] * status.com_error[0] + status.com_error[1] * status.com_error[1] +
                      status.com_error[2] * status.com_error[2]);
@@ -75,16 +88,7 @@ struct Stack : mc::testing::PipelineClient {
 TEST(LossNetns, BalancesAndAbsorbsAPushOverALossyLink) {
   Stack s;
   ASSERT_TRUE(s.start()) << "the loop did not start: " << s.status.message;
-  const int before = s.states;
-  const int64_t t0 = s.state.utime;
-  s.listen(2.0);
-  // the link loses packets: that share of the 1 kHz states (one per ms of simulated time) is
-  // missing on this side; binomial, n states at loss p: standard deviation sqrt(n p (1 - p))
-  const double p = std::atof(std::getenv("MC_LOSS_PERCENT") ? std::getenv("MC_LOSS_PERCENT") : "0") / 100.0;
-  const double sent = static_cast<double>(s.state.utime - t0) / 1000.0;
-  const double lost = sent - (s.states - before);
-  EXPECT_GT(sent, 1000.0) << "the simulation is not running in real time";
-  EXPECT_NEAR(lost, sent * p, 5 * std::sqrt(sent * p * (1 - p)) + 2) << "the drop rule is not in effect";
+  s.expect_the_loss_in_effect();
   mc::sim_command_t push{};
   push.command = mc::sim_command_t::PUSH;
   push.link = "pelvis";
@@ -102,6 +106,7 @@ TEST(LossNetns, BalancesAndAbsorbsAPushOverALossyLink) {
 TEST(LossNetns, ClimbsThePaperStairsOverALossyLink) {
   Stack s;
   ASSERT_TRUE(s.start()) << "the loop did not start: " << s.status.message;
+  s.expect_the_loss_in_effect();
   bool planned = false;
   for (int attempt = 1; attempt <= 20 && !planned; ++attempt) {
     mc::contact_plan_request_t r{};

@@ -165,19 +165,21 @@ std::string Supervisor::fallen(const Data& data) const {
 void Supervisor::check_tracking(const BalanceOutput& out, double time) {
   std::string why;
   if (!out.ok() && out.qp_residual > residual_bound_) {
-    const std::string residual = "force distribution (26) cannot produce the compliance wrench: residual " +
-                                 fmt("%.1f", out.qp_residual) + " N (at most " + fmt("%.1f", residual_bound_) + ")" +
-                                 (out.message.empty() ? "" : ": " + out.message);
+    // the text only when it is reported: a residual lasts hundreds of 1 kHz ticks
+    auto residual = [&] {
+      return "force distribution (26) cannot produce the compliance wrench: residual " + fmt("%.1f", out.qp_residual) +
+             " N (at most " + fmt("%.1f", residual_bound_) + ")" + (out.message.empty() ? "" : ": " + out.message);
+    };
     if (residual_since_ < 0) residual_since_ = time;
     if (time - residual_since_ > config_.max_residual_pause) {
-      why = residual + " for " + fmt("%.2f", time - residual_since_) + " s (at most " +
+      why = residual() + " for " + fmt("%.2f", time - residual_since_) + " s (at most " +
             fmt("%.2f", config_.max_residual_pause) + ")";
     } else if (config_.plan_pause > 0 && !follower_->finished()) {
       if (!follower_->paused())
         set_mode(mode_, "plan " + std::to_string(plan_id_) + " paused at " + fmt("%.3f", follower_->time()) +
-                            " s: " + residual);
+                            " s: " + residual());
       follower_->pause(true);
-      pause_cause_ = "once the residual of (26) was back within its bound";
+      pause_cause_ = kResidualCleared;
       resume_time_ = std::max(resume_time_, time + config_.plan_pause);
     }
   } else {
@@ -222,7 +224,7 @@ const ControlTick& Supervisor::tick(double time, const Configuration& config, co
       if (!follower_->paused())
         what = "; plan " + std::to_string(plan_id_) + " paused at " + fmt("%.3f", follower_->time()) + " s";
       follower_->pause(true);
-      pause_cause_ = "after a late state";
+      pause_cause_ = kAfterLateState;
       resume_time_ = time + config_.plan_pause;  // a later late state extends the pause
     }
     set_mode(ControlMode::kDamping, "state " + fmt("%.1f", gap * 1e3) + " ms after the previous one (at most " +

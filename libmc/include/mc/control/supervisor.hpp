@@ -118,10 +118,12 @@ class Supervisor {
   double stance_com_height_ = 0;  // [m] CoM over the lowest sole when the stance was taken
   bool has_time_ = false;
   double last_time_ = 0;
-  double resume_time_ = 0;      // [s] state time at which a paused plan goes on
-  double residual_bound_ = 0;   // [N] SupervisorConfig::residual_bound
-  double residual_since_ = -1;  // [s] state time since which the residual is beyond max_qp_residual (-1: it is not)
-  std::string pause_cause_;     // what the plan is paused for
+  double resume_time_ = 0;        // [s] state time at which a paused plan goes on
+  double residual_bound_ = 0;     // [N] SupervisorConfig::residual_bound
+  double residual_since_ = -1;    // [s] state time since which the residual is beyond max_qp_residual (-1: it is not)
+  const char* pause_cause_ = "";  // what the plan is paused for, for the resumption's message
+  static constexpr const char* kAfterLateState = "after a late state";
+  static constexpr const char* kResidualCleared = "once the residual of (26) was back within its bound";
   Configuration current_;
   ControlMode mode_ = ControlMode::kIdle;
   std::string message_ = "waiting for the first state";
