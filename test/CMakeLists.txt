@@ -177,8 +177,8 @@ add_dependencies(test_loss_netns whole_body_ctrl model_publisher bullet_sim cont
 # 10 % of the packets lost each way: the robot balances and absorbs a push. The bench measures
 # the largest loss it survives, and the largest at which the paper's climb completes
 # (loss_survived.sh). The climb (about 3.5 minutes in real time) is not in the suite: over 10-20 %
-# loss it completed in 5 of 6 runs; one fell at 125 s of a 141 s plan after its force residual
-# stayed beyond the bound (80 N) for a second. Run it with
+# loss it completed in 5 of 7 runs; one fell at 125 s of a 141 s plan after its force residual
+# stayed beyond the bound (80 N) for a second, one held at 53 s (8 N for a second). Run it with
 #   sudo MC_LOSS_PERCENT=10 ... netns_loss.sh LossNetns.ClimbsThePaperStairsOverALossyLink
 foreach(what BalancesAndAbsorbsAPushOverALossyLink)
   add_test(NAME netns.LossNetns.${what} COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/integration/netns_loss.sh LossNetns.${what})
