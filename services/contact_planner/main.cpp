@@ -63,11 +63,22 @@ mc::rt::ConfigSchema schema() {
         "on one contact, stances and path nodes keep each joint's torque within this share of its limit (the rest is "
         "the controller's)",
         0.01, 1.0);
+  const mc::StanceOptions::Robustness robust;
+  s.add("stance.robustness.cop_scale", robust.cop_scale,
+        "stances move on toward ones held with each sole's CoP rectangle (inside cop_margin) scaled by this about its "
+        "centre (1: stances on the margin)",
+        0.0, 1.0);
+  s.add("stance.robustness.friction_scale", robust.friction_scale, "... its friction scaled by this", 0.0, 1.0);
+  s.add("stance.robustness.torque_scale", robust.torque_scale, "... and every joint's torque limit by this", 0.0, 1.0);
+  s.add("stance.robustness.iterations", int64_t{robust.iterations}, "steps of that pass at most (0: none)", 0.0,
+        1000.0);
   s.add("stance.max_restarts", int64_t{8}, "IK restarts with growing perturbations", 0.0, 1000.0);
   s.add("path.swing_clearance", 0.05,
         "[m] a moving foot goes through stances with its sole this far above the higher placement; 0: none", 0.0);
   s.add("path.epsilon", 0.05, "[rad] CBiRRT step, eq. (21)", 1e-4, 1.0);
   s.add("path.null_space", true, "project steps into the null space of J_multi, eq. (22)");
+  s.add("path.free_contact_depth", mc::CbirrtOptions{}.free_contact_depth,
+        "[m] a free foot near a placement it leaves or takes may go this far into the surface there", 0.0, 0.05);
   s.add("path.time_limit", 5.0, "[s] per path (only with path.first_nodes: 0)", 0.01);
   s.add("path.first_nodes", int64_t{10000},
         "CBiRRT nodes of a transition's first attempt, doubling per retry: plans independent of the machine's "
@@ -391,11 +402,16 @@ int run(Service& svc) {
   o.stance.singular_joints = cfg.get<std::vector<std::string>>("stance.singular_joints");
   o.stance.max_restarts = static_cast<int>(cfg.get<int64_t>("stance.max_restarts"));
   o.cop_margin = vec2("stance.cop_margin");
+  o.stance.robustness.cop_scale = cfg.get<double>("stance.robustness.cop_scale");
+  o.stance.robustness.friction_scale = cfg.get<double>("stance.robustness.friction_scale");
+  o.stance.robustness.torque_scale = cfg.get<double>("stance.robustness.torque_scale");
+  o.stance.robustness.iterations = static_cast<int>(cfg.get<int64_t>("stance.robustness.iterations"));
   o.friction_scale = cfg.get<double>("stance.friction_scale");
   o.single_support_torque_scale = cfg.get<double>("stance.single_support_torque_scale");
   o.swing_clearance = cfg.get<double>("path.swing_clearance");
   o.path.step = cfg.get<double>("path.epsilon");
   o.path.use_null_space = cfg.get<bool>("path.null_space");
+  o.path.free_contact_depth = cfg.get<double>("path.free_contact_depth");
   o.path.time_limit = cfg.get<double>("path.time_limit");
   o.first_path_nodes = static_cast<int>(cfg.get<int64_t>("path.first_nodes"));
   o.retries = static_cast<int>(cfg.get<int64_t>("retries"));

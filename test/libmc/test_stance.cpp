@@ -84,6 +84,66 @@ TEST(Stance, OnTheStairsWithoutCollisions) {
   }
 }
 
+// The tighter model of the robustness pass, built independently of the solver.
+double tighter_e_qp(const Model& m, const std::vector<Contact>& contacts, const ComConfiguration& y,
+                    const StanceOptions::Robustness& r, std::vector<Eigen::Vector2d>* cops = nullptr) {
+  std::vector<Contact> tight = contacts;
+  for (auto& c : tight) {
+    if (c.type != Contact::Type::kUnilateral) continue;
+    const Eigen::Vector2d mid = (c.rect_min + c.rect_max) / 2, half = r.cop_scale * (c.rect_max - c.rect_min) / 2;
+    c.rect_min = mid - half, c.rect_max = mid + half, c.friction *= r.friction_scale;
+  }
+  Data d(m);
+  from_com_configuration(m, d, y);
+  com_jacobian(m, d);
+  ForceDistribution fd;
+  fd.options.torque_scale = r.torque_scale;
+  fd.set_contacts(m, d, tight);
+  const auto& f = fd.quasi_static();
+  if (cops)
+    for (size_t i = 0; i < contacts.size(); ++i)
+      if (contacts[i].type == Contact::Type::kUnilateral) cops->push_back(center_of_pressure(f.wrenches[i]));
+  return f.status == ForceDistributionResult::Status::kExact ? 0.0 : f.e_qp;
+}
+
+// A stance from the inequality of eq. (18) alone lies on the stable region's boundary; the
+// robustness pass moves it inside, where a tighter contact model holds it as well.
+TEST(Stance, RobustnessPassMovesStancesInsideTheStableRegion) {
+  const Model& m = toro();
+  CollisionChecker checker(m, stairs_obstacles(), Configuration::neutral(m));
+  StanceOptions plain_options = toro_options();
+  plain_options.robustness.iterations = 0;
+  StanceSolver robust(m, toro_options()), plain(m, plain_options);
+  robust.set_collision_checker(&checker);
+  plain.set_collision_checker(&checker);
+  const auto& tight = toro_options().robustness;
+  const std::vector<std::vector<Contact>> stances = {
+      {foot("l_sole", "L2", Vec3(0.36, 0.095, 0.05)), foot("r_sole", "R1", Vec3(0.03, -0.095, 0)), rail("H1", 0.2)},
+      {foot("l_sole", "L2", Vec3(0.36, 0.095, 0.05)), rail("H1", 0.2)},
+      {foot("r_sole", "R1", Vec3(0.03, -0.095, 0))},
+      {foot("l_sole", "L3", Vec3(0.58, 0.095, 0.10)), foot("r_sole", "R2", Vec3(0.36, -0.095, 0.05))}};
+  int improved = 0;
+  for (const auto& contacts : stances) {
+    const StanceResult a = plain.solve(contacts, standing_start(m)), b = robust.solve(contacts, standing_start(m));
+    ASSERT_TRUE(a.ok() && b.ok()) << describe(contacts) << ": " << a.message << b.message;
+    validate(m, contacts, b, &checker);
+    std::vector<Eigen::Vector2d> cops;
+    const double before = tighter_e_qp(m, contacts, a.y, tight), after = tighter_e_qp(m, contacts, b.y, tight, &cops);
+    std::printf("%s: tighter model's e_qp %.3f N -> %.3f N\n", describe(contacts).c_str(), before, after);
+    EXPECT_NEAR(after, b.robust_e_qp, 1e-6);
+    EXPECT_LE(after, before + 1e-9) << describe(contacts);
+    if (after < before - 1.0) ++improved;
+    // the pass stops within 1e-4 of the weight; a CoP is then inside its scaled rectangle to
+    // within that share of the weight's lever (|tau| / f_z, f_z >= f_min)
+    EXPECT_LE(after, 1e-4 * m.total_mass * 9.81 + 1e-9) << describe(contacts);
+    for (const Eigen::Vector2d& p : cops) {
+      EXPECT_LE(std::fabs(p.x()), tight.cop_scale * 0.1 + 1e-3) << describe(contacts);
+      EXPECT_LE(std::fabs(p.y()), tight.cop_scale * 0.05 + 1e-3) << describe(contacts);
+    }
+  }
+  EXPECT_GE(improved, 2);  // stances on the boundary moved inside (not a pass that moves nothing)
+}
+
 TEST(Stance, ShiftedAndTurnedFeet) {
   const Model& m = toro();
   StanceSolver solver(m, toro_options());

@@ -89,8 +89,8 @@ void ForceDistribution::set_torque_bounds(const Eigen::VectorXd& tau_offset) {
   qp_.b_in.head(rows) = b_contacts_;
   int r = rows;
   for (int j : limited_joints_) {
-    const double limit =
-        (contacts_.size() == 1 ? options.single_contact_torque_scale : 1.0) * model_->joints[j].effort_limit;
+    const double limit = (contacts_.size() == 1 ? options.single_contact_torque_scale : 1.0) * options.torque_scale *
+                         model_->joints[j].effort_limit;
     const double offset = tau_offset.size() ? tau_offset[j] : 0.0;
     qp_.b_in[r++] = limit - offset;
     qp_.b_in[r++] = limit + offset;

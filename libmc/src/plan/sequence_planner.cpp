@@ -188,7 +188,11 @@ SequencePlan plan_all_transitions(const Model& model, CollisionChecker* checker,
       }
   }
 
-  StanceSolver solver(model, options.stance);
+  // The start is where the robot stands: refined onto S_0's frames, not moved inside the stable
+  // region (the first path does that; a controller refuses a plan that starts away from it).
+  StanceOptions at_start = options.stance;
+  at_start.robustness.iterations = 0;
+  StanceSolver solver(model, at_start);
   solver.set_collision_checker(checker);
   const StanceResult first = solver.solve(sequence[0], start);
   if (!first.ok()) {

@@ -2,6 +2,7 @@
 
 #include <Eigen/Cholesky>
 #include <Eigen/QR>
+#include <algorithm>
 #include <cstdio>
 #include <limits>
 
@@ -102,6 +103,11 @@ double StanceSolver::stability(const std::vector<Contact>& contacts, const ComCo
 // robot on one foot and a hand), and the search would crawl. Evaluates moved configurations.
 VectorXd StanceSolver::stability_gradient(const std::vector<Contact>& contacts, const ComConfiguration& y, double eqp,
                                           const MatrixXd& J0) {
+  return null_space_gradient([&](const ComConfiguration& x) { return stability(contacts, x); }, y, eqp, J0);
+}
+
+VectorXd StanceSolver::null_space_gradient(const std::function<double(const ComConfiguration&)>& f,
+                                           const ComConfiguration& y, double f_y, const MatrixXd& J0) {
   const int nv = model_.nv();
   Eigen::ColPivHouseholderQR<MatrixXd> qr(J0.transpose());
   const int rank = static_cast<int>(qr.rank());
@@ -109,8 +115,143 @@ VectorXd StanceSolver::stability_gradient(const std::vector<Contact>& contacts, 
   const MatrixXd Z = Q.rightCols(nv - rank);  // null(J0)
   VectorXd g(Z.cols());
   const double h = 1e-6;
-  for (int i = 0; i < Z.cols(); ++i) g[i] = (stability(contacts, moved(y, h * Z.col(i))) - eqp) / h;
+  for (int i = 0; i < Z.cols(); ++i) g[i] = (f(moved(y, h * Z.col(i))) - f_y) / h;
   return Z * g;
+}
+
+// The finite-difference gradient of a pair's penetration-signed distance (evaluates moved
+// configurations).
+VectorXd StanceSolver::distance_gradient(const CollisionDistance& p, const ComConfiguration& y) {
+  const int nv = model_.nv();
+  VectorXd grad(nv);
+  const double h = 1e-6;
+  for (int i = 0; i < nv; ++i) {
+    VectorXd step = VectorXd::Zero(nv);
+    step[i] = h;
+    evaluate(moved(y, step));
+    collision_->update(data_);
+    grad[i] = (collision_->distance(p) - p.distance) / h;
+  }
+  return grad;
+}
+
+bool StanceSolver::robustness_enabled() const {
+  const auto& r = options_.robustness;
+  return r.iterations > 0 && (r.cop_scale < 1 || r.friction_scale < 1 || r.torque_scale < 1);
+}
+
+double StanceSolver::robust_e_qp(const ComConfiguration& y) {
+  evaluate(y);
+  robust_force_.set_contacts(model_, data_, robust_support_);
+  const ForceDistributionResult& r = robust_force_.quasi_static();
+  if (r.status == ForceDistributionResult::Status::kExact) return 0.0;
+  if (r.status == ForceDistributionResult::Status::kResidual) return r.e_qp;
+  return model_.total_mass * 9.81;
+}
+
+double StanceSolver::singularity_shortfall(const ComConfiguration& y) const {
+  double s = 0;
+  for (int j : singular_) s += std::max(0.0, options_.singularity_margin - std::fabs(y.q[j]));
+  return s;
+}
+
+bool StanceSolver::is_stance(const std::vector<Contact>& contacts, const ComConfiguration& y) {
+  if (stability(contacts, y) > options_.stability_tolerance) return false;  // evaluates y
+  VectorXd e;
+  MatrixXd J;
+  contact_errors(contacts, e, J);
+  int r = 0;
+  for (const auto& c : contacts) {
+    if (e.segment<3>(r).norm() > options_.position_tolerance) return false;
+    if (c.type == Contact::Type::kUnilateral && e.segment<3>(r + 3).norm() > options_.orientation_tolerance)
+      return false;
+    r += c.dim();
+  }
+  for (int j = 0; j < model_.nq(); ++j) {
+    const Joint& jt = model_.joints[j];
+    if (jt.has_position_limits && (y.q[j] < jt.lower - 1e-9 || y.q[j] > jt.upper + 1e-9)) return false;
+  }
+  for (const auto& p : collisions())
+    if (p.distance <= 0.5 * options_.collision_distance) return false;
+  return true;
+}
+
+// The step nearest `dy` that keeps the contact frames (J0 dy = 0) and, to first order, the
+// joint limits, the singular joints' margins and the clearance of pairs nearer than
+// collision_distance (a pair may close to 0.6 of it; the stance accepts half). A small QP.
+bool StanceSolver::robust_step(const ComConfiguration& y, const MatrixXd& J0, VectorXd& dy) {
+  const int nv = model_.nv();
+  std::vector<std::pair<VectorXd, double>> rows;  // a' dy <= b
+  for (int j = 0; j < model_.nq(); ++j) {
+    const Joint& jt = model_.joints[j];
+    if (!jt.has_position_limits) continue;
+    rows.emplace_back(VectorXd::Unit(nv, 6 + j), std::max(0.0, jt.upper - y.q[j]));
+    rows.emplace_back(-VectorXd::Unit(nv, 6 + j), std::max(0.0, y.q[j] - jt.lower));
+  }
+  for (int j : singular_) {
+    const Joint& jt = model_.joints[j];
+    const double side = jt.upper <= 1e-9 ? -1.0 : jt.lower >= -1e-9 ? 1.0 : (y.q[j] >= 0 ? 1.0 : -1.0);
+    rows.emplace_back(-side * VectorXd::Unit(nv, 6 + j), std::max(0.0, side * y.q[j] - options_.singularity_margin));
+  }
+  evaluate(y);
+  for (const auto& p : collisions())
+    rows.emplace_back(-distance_gradient(p, y), std::max(0.0, p.distance - 0.6 * options_.collision_distance));
+  MatrixXd A(rows.size(), nv);
+  VectorXd b(rows.size());
+  for (size_t i = 0; i < rows.size(); ++i)
+    A.row(static_cast<int>(i)) = rows[i].first.transpose(), b[i] = rows[i].second;
+  const VectorXd target = dy;
+  if (step_qp_.solve(MatrixXd::Identity(nv, nv), -target, J0, VectorXd::Zero(J0.rows()), A, b) != qp::Status::kOptimal)
+    return false;
+  dy = step_qp_.x();
+  return dy.squaredNorm() > 1e-16;
+}
+
+// Descent on the tighter model's e_qp along null(J0), each step brought back onto the contact
+// frames by Newton steps on level 0 and kept only when the result is still a stance, no nearer
+// a singularity, and held better by the tighter model.
+double StanceSolver::make_robust(const std::vector<Contact>& contacts, ComConfiguration& y) {
+  // [rad] the pass may bring singular joints this much nearer their zero in all (the frames'
+  // second-order correction moves them past the step's linear bound)
+  constexpr double kSingularSlack = 0.005;
+  const auto& opt = options_.robustness;
+  robust_support_ = support_;
+  for (auto& c : robust_support_) {
+    if (c.type != Contact::Type::kUnilateral) continue;
+    const Eigen::Vector2d mid = 0.5 * (c.rect_min + c.rect_max), half = 0.5 * opt.cop_scale * (c.rect_max - c.rect_min);
+    c.rect_min = mid - half, c.rect_max = mid + half;
+    c.friction *= opt.friction_scale;
+  }
+  robust_force_.options = options_.force;
+  robust_force_.options.torque_scale *= opt.torque_scale;
+  double er = robust_e_qp(y);
+  const double singular = singularity_shortfall(y);
+  VectorXd e0;
+  MatrixXd J0;
+  const double good_enough = 1e-4 * model_.total_mass * model_.gravity.norm();  // [N] of a soft objective
+  for (int it = 0; it < opt.iterations && er > good_enough; ++it) {
+    evaluate(y);
+    contact_errors(contacts, e0, J0);
+    const VectorXd g = null_space_gradient([&](const ComConfiguration& x) { return robust_e_qp(x); }, y, er, J0);
+    if (g.squaredNorm() < 1e-12) break;
+    VectorXd dy = g * (-er / g.squaredNorm());  // a Newton step toward e_qp = 0
+    if (const double big = dy.cwiseAbs().maxCoeff(); big > opt.max_step) dy *= opt.max_step / big;
+    if (!robust_step(y, J0, dy)) break;
+    bool improved = false;
+    for (double alpha = 1.0; alpha >= 1.0 / 16 && !improved; alpha *= 0.5) {
+      ComConfiguration trial = moved(y, alpha * dy);
+      for (int k = 0; k < 5; ++k) {  // back onto the frames (the step left them at second order)
+        evaluate(trial);
+        if (contact_errors(contacts, e0, J0) <= 0.1 * options_.position_tolerance) break;
+        trial = moved(trial, pseudo_inverse(J0, options_.damping) * e0);
+      }
+      if (singularity_shortfall(trial) > singular + kSingularSlack || !is_stance(contacts, trial)) continue;
+      const double t = robust_e_qp(trial);
+      if (t < er * (1 - 1e-3)) y = trial, er = t, improved = true;
+    }
+    if (!improved) break;
+  }
+  return er;
 }
 
 // A last, strictly lexicographic pass after a failed search: Newton steps on the contact frames
@@ -312,16 +453,7 @@ StanceResult StanceSolver::solve(const std::vector<Contact>& contacts, const Com
             // a pair the merit no longer counts (see merit()) takes no degrees of freedom from
             // the levels below
             if (p.distance >= counted_clearance()) continue;
-            // finite-difference gradient of the penetration-signed distance
-            VectorXd grad(nv);
-            const double h = 1e-6;
-            for (int i = 0; i < nv; ++i) {
-              VectorXd step = VectorXd::Zero(nv);
-              step[i] = h;
-              evaluate(moved(y, step));
-              collision_->update(data_);
-              grad[i] = (collision_->distance(p) - p.distance) / h;
-            }
+            const VectorXd grad = distance_gradient(p, y);
             if (grad.squaredNorm() > 1e-12) rows.emplace_back(options_.collision_distance - p.distance, grad);
           }
           if (!hits.empty()) {
@@ -388,6 +520,8 @@ StanceResult StanceSolver::solve(const std::vector<Contact>& contacts, const Com
   }
 
   if (result.status != StanceResult::Status::kOk && polish(contacts, best)) result.status = StanceResult::Status::kOk;
+  if (result.status == StanceResult::Status::kOk && robustness_enabled())
+    result.robust_e_qp = make_robust(contacts, best);
 
   // ----- the answer, with what failed
   result.y = best;

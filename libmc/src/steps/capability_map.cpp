@@ -72,13 +72,18 @@ struct CapabilityValidator::Impl {
   CollisionChecker self;
   StanceSolver solver, warm_solver;  // the second without restarts
   ComConfiguration initial;
+  // a placement is reachable or not: where the stance lies inside the stable region does not matter
+  static CapabilityOptions reachability_only(CapabilityOptions o) {
+    o.stance.robustness.iterations = 0;
+    return o;
+  }
   static StanceOptions without_restarts(StanceOptions o) {
     o.max_restarts = 0;
     return o;
   }
   Impl(const Model& m, CapabilityOptions o)
       : model(m),
-        options(std::move(o)),
+        options(reachability_only(std::move(o))),
         data(m),
         self(m, {}, Configuration::neutral(m)),
         solver(m, options.stance),

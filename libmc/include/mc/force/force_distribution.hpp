@@ -38,6 +38,7 @@ struct ForceDistributionOptions {
   // a joint the plan loads to its limit leaves a controller no torque for its compliance (a
   // planner keeps the rest for the controller; with more contacts it can shift load instead)
   double single_contact_torque_scale = 1;
+  double torque_scale = 1;        // every joint's limit of eq. (17) is scaled by this (with the above)
   double exact_tolerance = 1e-9;  // e_qp below this (relative to |w|) counts as an exact solution
   // Start each QP from the previous solve's active set (qp::Options::warm_start): the same
   // answer in fewer iterations when a QP repeats with small changes (a controller's ticks, the

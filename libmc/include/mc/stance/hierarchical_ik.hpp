@@ -16,12 +16,19 @@
 //   - singularity avoidance (analytic): named joints stay a margin away from their singular
 //     position (stretched knees and elbows),
 //   - a weak attraction to a reference posture (the previous stance).
+// The inequality of eq. (18) ends the search on the boundary of the stable region, where the
+// quasi-static distribution needs every sole's centre of pressure on its margin, so that any
+// error of the controller's CoM or of the perceived footholds puts it past the margin. Once a
+// stance is found it is therefore moved on, along the motions that keep it a stance (frames,
+// stability, limits, clearance), toward one that a tighter contact model also holds (the
+// `robustness` options): descent on that model's e_qp, as far as it goes.
 // A backtracking line search along dy decreases a merit function that weighs the levels by
 // priority; when progress stalls, the search restarts from growing random perturbations
 // (seeded: the same seed gives the same stance). Feet may touch the surfaces they stand on and
 // a hand the rail it holds; nothing else may touch.
 #pragma once
 
+#include <functional>
 #include <random>
 #include <string>
 #include <vector>
@@ -53,6 +60,16 @@ struct StanceOptions {
   double perturbation = 0.05;  // [rad] first restart's random joint offsets; doubles each time
   uint64_t seed = 1;
   ForceDistributionOptions force;
+  // The tighter model of the robustness pass: each sole's CoP rectangle scaled about its centre
+  // by cop_scale, its friction by friction_scale, every joint's torque limit by torque_scale.
+  // iterations = 0 or all scales 1: no pass (a stance on the boundary, as the paper's).
+  struct Robustness {
+    double cop_scale = 0.5;
+    double friction_scale = 0.7;
+    double torque_scale = 0.85;
+    int iterations = 30;
+    double max_step = 0.05;  // [m, rad] largest component of one step
+  } robustness;
 };
 
 struct StanceResult {
@@ -63,6 +80,7 @@ struct StanceResult {
   std::vector<Eigen::VectorXd> wrenches;  // per contact, from the force distribution
   Eigen::VectorXd tau;
   double e_qp = 0;
+  double robust_e_qp = -1;  // e_qp of the robustness pass's tighter model at y [N]; 0: it holds y too; -1: no pass
   double position_error = 0, orientation_error = 0;
   double clearance = 0;  // smallest distance between shapes that must not touch [m]
   int iterations = 0, restarts = 0;
@@ -92,6 +110,18 @@ class StanceSolver {
   double stability(const std::vector<Contact>& contacts, const ComConfiguration& y);
   Eigen::VectorXd stability_gradient(const std::vector<Contact>& contacts, const ComConfiguration& y, double eqp,
                                      const Eigen::MatrixXd& J0);
+  // N_0' grad f at y from differences along a basis of null(J0); f evaluates what it needs.
+  Eigen::VectorXd null_space_gradient(const std::function<double(const ComConfiguration&)>& f,
+                                      const ComConfiguration& y, double f_y, const Eigen::MatrixXd& J0);
+  Eigen::VectorXd distance_gradient(const CollisionDistance& pair, const ComConfiguration& y);
+  bool robustness_enabled() const;
+  bool robust_step(const ComConfiguration& y, const Eigen::MatrixXd& J0, Eigen::VectorXd& dy);
+  double robust_e_qp(const ComConfiguration& y);  // e_qp of the tighter model (evaluates y)
+  // The robustness pass: moves the stance `y` on while it stays one; returns the tighter e_qp.
+  double make_robust(const std::vector<Contact>& contacts, ComConfiguration& y);
+  // Whether y is a stance for `contacts` (frames, stability, limits, clearance; evaluates y).
+  bool is_stance(const std::vector<Contact>& contacts, const ComConfiguration& y);
+  double singularity_shortfall(const ComConfiguration& y) const;
   void evaluate(const ComConfiguration& y);
   ComConfiguration moved(const ComConfiguration& y, const Eigen::VectorXd& dy) const;
   double merit(const std::vector<Contact>& contacts, const ComConfiguration& y, const ComConfiguration* reference);
@@ -104,12 +134,13 @@ class StanceSolver {
   const Model& model_;
   StanceOptions options_;
   Data data_;
-  ForceDistribution force_;
+  ForceDistribution force_, robust_force_;
+  qp::Solver step_qp_;
   std::vector<int> frames_;
   std::vector<int> singular_;
   std::mt19937_64 rng_;
   CollisionChecker* collision_ = nullptr;
-  std::vector<Contact> support_;
+  std::vector<Contact> support_, robust_support_;
 };
 
 }  // namespace mc
