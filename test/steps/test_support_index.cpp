@@ -120,5 +120,29 @@ TEST(SupportIndex, AToeStaysShortOfTheRiserByTheClearance) {
   EXPECT_TRUE(index.has_support(0.25 - side - clearance - 0.005, 0.0, kPi / 2, -0.1, 0.1, foot, p));
 }
 
+// A perceived tread whose boundary has corner points 2 cm before its riser (depth noise at the
+// stair's sides): contact_planner's solid of it (support_solid.hpp, the smallest rectangle
+// around the boundary) has its riser face there across the whole width, so a toe must keep the
+// clearance from that face, not from the polygon's edge in front of the sole.
+TEST(SupportIndex, AToeStaysShortOfTheSolidThatCornerPointsWiden) {
+  const StepSurface ground = polygon(1, {{-1, -1, 0}, {2, -1, 0}, {2, 1, 0}, {-1, 1, 0}});
+  const StepSurface tread = polygon(2, {{0.23, -0.5, 0.15},
+                                        {0.25, -0.45, 0.15},
+                                        {0.25, 0.45, 0.15},
+                                        {0.23, 0.5, 0.15},
+                                        {0.53, 0.5, 0.15},
+                                        {0.53, -0.5, 0.15}});
+  const double clearance = 0.005;
+  const SupportIndex index({ground, tread}, 0.3, 0.1, 1.0, clearance);
+  Footprint foot;
+  foot.length = 0.18, foot.width = 0.09, foot.margin = 0.01;
+  const double toe = 0.5 * foot.length + foot.margin;
+  Placement p;
+  ASSERT_TRUE(index.inside(1, 0.24, 0.0) == false);  // the polygon's edge in front of the sole is at 0.25
+  EXPECT_FALSE(index.has_support(0.25 - toe - clearance - 0.005, 0.0, 0.0, -0.1, 0.1, foot, p))
+      << "clear of the polygon, within the clearance of the solid's face at 0.23";
+  EXPECT_TRUE(index.has_support(0.23 - toe - clearance - 0.005, 0.0, 0.0, -0.1, 0.1, foot, p));
+}
+
 }  // namespace
 }  // namespace mc

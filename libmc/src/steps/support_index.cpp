@@ -1,5 +1,7 @@
 #include "mc/steps/support_index.hpp"
 
+#include "mc/collision/support_solid.hpp"
+
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
@@ -64,6 +66,19 @@ SupportIndex::SupportIndex(const std::vector<StepSurface>& in, double max_tilt, 
         const double a = t.py[i] - t.py[j], b = t.px[j] - t.px[i];
         t.edges.push_back({a, b, a * t.px[i] + b * t.py[i]});
       }
+    std::vector<Eigen::Vector2d> points;
+    for (size_t i = 0; i < n; ++i) points.emplace_back(t.px[i], t.py[i]);
+    Eigen::Vector2d sides;
+    if (min_area_rectangle(points, t.solid_centre, t.solid_axis, sides)) {
+      t.solid_half = 0.5 * sides;
+      const Eigen::Vector2d v(-t.solid_axis.y(), t.solid_axis.x());
+      for (double a : {-1.0, 1.0})  // the bounding box covers the solid: the grid finds it
+        for (double b : {-1.0, 1.0}) {
+          const Eigen::Vector2d c = t.solid_centre + a * t.solid_half.x() * t.solid_axis + b * t.solid_half.y() * v;
+          t.x0 = std::min(t.x0, c.x()), t.x1 = std::max(t.x1, c.x()), t.y0 = std::min(t.y0, c.y()),
+          t.y1 = std::max(t.y1, c.y());
+        }
+    }
     x0 = std::min(x0, t.x0), x1 = std::max(x1, t.x1), y0 = std::min(y0, t.y0), y1 = std::max(y1, t.y1);
     surfaces_.push_back(std::move(t));
   }
@@ -201,6 +216,12 @@ bool SupportIndex::inside(int s, double x, double y) const {
   return in;
 }
 
+bool SupportIndex::in_solid(const Surface& t, double x, double y) const {
+  const Eigen::Vector2d d = Eigen::Vector2d(x, y) - t.solid_centre;
+  return std::fabs(d.dot(t.solid_axis)) <= t.solid_half.x() &&
+         std::fabs(d.x() * -t.solid_axis.y() + d.y() * t.solid_axis.x()) <= t.solid_half.y();
+}
+
 bool SupportIndex::has_support(double x, double y, double yaw, double z_min, double z_max, const Footprint& foot,
                                Placement& out) const {
   return has_support(x, y, std::cos(yaw), std::sin(yaw), z_min, z_max, foot, out);
@@ -242,7 +263,8 @@ bool SupportIndex::has_support(double x, double y, double cos_yaw, double sin_ya
     for (int s : grid_[static_cast<size_t>(cj) * nx_ + ci]) {
       if (s == best) continue;
       const double z = height(s, px, py);
-      if (z > best_z + 1e-3 && z <= best_z + headroom_ && inside(s, px, py)) return true;
+      if (z > best_z + 1e-3 && z <= best_z + headroom_ && (inside(s, px, py) || in_solid(surfaces_[s], px, py)))
+        return true;
     }
     return false;
   };

@@ -39,7 +39,8 @@ class SupportIndex {
   // Surfaces with fewer than 3 points or tilted beyond `max_tilt` are left out (ignored()).
   // `headroom`: a sole under another surface less than this above it stands inside a solid.
   // `clearance`: the footprint grown by this on each side stays out from under other surfaces (a
-  // toe short of a riser, not touching it).
+  // toe short of a riser, not touching it), and from under the solids that contact_planner makes
+  // of them (support_solid.hpp), which cover more than their polygons.
   SupportIndex(const std::vector<StepSurface>& surfaces, double max_tilt, double cell = 0.1, double headroom = 1.0,
                double clearance = 0.005);
 
@@ -79,7 +80,13 @@ class SupportIndex {
       double a, b, c;  // inside: a x + b y >= c
     };
     std::vector<Edge> edges;
+    // The solid contact_planner stands on and collides with (support_solid.hpp): the smallest
+    // rectangle around the polygon, centre, unit axis and half sides. A corner point of a
+    // perceived tread 2 cm before its riser puts the riser's face there for the whole tread.
+    Eigen::Vector2d solid_centre = Eigen::Vector2d::Zero(), solid_axis = Eigen::Vector2d::UnitX(),
+                    solid_half = Eigen::Vector2d::Zero();
   };
+  bool in_solid(const Surface& t, double x, double y) const;
   std::vector<Surface> surfaces_;
   std::vector<std::string> ignored_;
   double cell_ = 0.1, headroom_ = 1.0, clearance_ = 0.005, gx0_ = 0, gy0_ = 0;
