@@ -340,6 +340,15 @@ struct Mission {
     using C = mc::controller_status_t;
     if (c.mode == C::HOLD || c.mode == C::DAMPING || c.mode == C::FALLEN || c.mode == C::ERROR)
       return fail("whole_body_ctrl stopped following segment " + std::to_string(status.segment) + ": " + c.message);
+    if (c.refused_plan_request_id == contact_request && !executing_seen) {
+      // not started, typically because the robot moved while the plan was made: planned again
+      // from where it stands, within the attempts a failed plan has
+      const std::string why = "whole_body_ctrl refused segment " + std::to_string(status.segment) + ": " + c.refusal;
+      if (contact_attempt >= contact_retries) return fail(why);
+      svc.log().warn(why + "; planning it again from the current state");
+      ++contact_attempt, --status.segment;
+      return request_contacts();
+    }
     if (c.plan_request_id != contact_request || c.mode != C::FOLLOWING) {
       if (executing_seen)
         return fail("whole_body_ctrl left segment " + std::to_string(status.segment) + ": " + c.message);

@@ -131,6 +131,8 @@ struct Controller {
   mc::PlausibilityLimits plausible;
   static constexpr int64_t kLastPlanRequest = -1;  // request id of the LAST_PLAN request after a start
   bool resume_plan = true, asked_last_plan = false, awaiting_last_plan = false;
+  int64_t refused_id = -1;
+  std::string refusal;
   int64_t status_period_us = 10000, status_slot = -1;
   bool follow_plans = true;
   std::shared_ptr<const mc::Model> model;
@@ -160,6 +162,13 @@ struct Controller {
     for (const std::string& w : model->warnings) svc.report("ROBOT_MODEL " + m.robot_name + ": " + w);
   }
 
+  // A plan not started: reported on MC_STATUS and in every CONTROLLER_STATUS until the next one,
+  // so that whoever sent it learns of it without parsing status text.
+  void refuse(int64_t id, const std::string& why) {
+    refused_id = id, refusal = why.substr(0, 4096);
+    svc.report(why);
+  }
+
   void on_plan(const mc::whole_body_plan_t& p) {
     const bool resuming = awaiting_last_plan;
     if (p.status != mc::whole_body_plan_t::OK) {                         // failures are the planner's to report
@@ -169,9 +178,9 @@ struct Controller {
     awaiting_last_plan = false;
     const std::string name = "plan " + std::to_string(p.request_id);
     if (!follow_plans) return svc.log().info(name + " ignored (follow_plans: false)");
-    if (!supervisor) return svc.report(name + " refused: no ROBOT_MODEL yet");
+    if (!supervisor) return refuse(p.request_id, name + " refused: no ROBOT_MODEL yet");
     mc::convert::DecodedPlan d = mc::convert::to_plan(*model, p);
-    if (!d.error.empty()) return svc.report(name + " refused: " + d.error);
+    if (!d.error.empty()) return refuse(p.request_id, name + " refused: " + d.error);
     // Started at its start_utime in state time, not on arrival: the same tick in a replay.
     if (p.start_utime > last_state_utime) {
       pending = Pending{std::move(d.plan), p.request_id, p.start_utime, resuming};
@@ -186,7 +195,7 @@ struct Controller {
   // the plan the planner made last, asked for after a start: the robot may be part of the way
   void start(const mc::SequencePlan& plan, int64_t id, bool resuming) {
     if (const std::string err = resuming ? supervisor->resume(plan, id) : supervisor->follow(plan, id); !err.empty())
-      return svc.report(resuming ? err + "; balancing where the robot is" : err);
+      return refuse(id, resuming ? err + "; balancing where the robot is" : err);
     report_mode();
   }
 
@@ -257,6 +266,7 @@ struct Controller {
     st.plan_request_id = f ? supervisor->plan_id() : -1;
     st.plan_time = f ? f->time() : 0.0;
     st.phase = out.phase, st.contact_set = out.contact_set;
+    st.refused_plan_request_id = refused_id, st.refusal = refusal;
     if (out.reference) {
       for (const auto& b : out.reference->balancing) {
         st.contact_end_effector.push_back(b.contact.end_effector);

@@ -207,7 +207,7 @@ TEST(WholeBodyCtrlUdpLoaded, BalancesInRealTimeWithSixBusyThreadsAndRecoversFrom
 
 // bullet_sim publishing its state at 100 Hz: every state comes 10 ms after the previous one,
 // beyond max_state_age (5 ms), and the controller damps and says why on CONTROLLER_STATUS and
-// MC_STATUS. A plan for another robot is refused with the reason on MC_STATUS.
+// MC_STATUS. A plan for another robot is refused with the reason on MC_STATUS and CONTROLLER_STATUS.
 TEST(WholeBodyCtrlUdp, DampsOnLateStatesAndRefusesAPlanForAnotherRobotSayingWhy) {
   const std::string url = "udpm://239.255.76.67:7783?ttl=0";
   Client client(url);
@@ -231,6 +231,9 @@ TEST(WholeBodyCtrlUdp, DampsOnLateStatesAndRefusesAPlanForAnotherRobotSayingWhy)
   EXPECT_TRUE(
       client.wait([&] { return client.reported("plan 5 refused: plan for robot 'atlas', the model is 'toro'"); }, 5));
   EXPECT_EQ(client.status.mode, mc::controller_status_t::DAMPING) << "the refused plan changed the mode";
+  // ... and on CONTROLLER_STATUS, for the sender to see without parsing MC_STATUS's text
+  EXPECT_TRUE(client.wait([&] { return client.status.refused_plan_request_id == 5; }, 5));
+  EXPECT_EQ(client.status.refusal, "plan 5 refused: plan for robot 'atlas', the model is 'toro'");
   EXPECT_EQ(ctrl.stop(), 0);
 }
 
