@@ -3,11 +3,8 @@
 task_dir: ../tasks
 time_limit: 60
 terrain: map
-# perceived planes are within about a centimetre: a sole this close to one stands on it, and a
-# foot lifting off or touching down may go this far into it (the ground seen 3 mm above the sole
-# standing on it made a path's start invalid)
+# perceived planes are within about a centimetre: a sole this close to one stands on it
 feet: {surface_tolerance: 0.01}
-path: {free_contact_depth: 0.01}
 map: {friction: 0.7, floor_thickness: 0.1, affordances: [handrail]}
 stance:
   singular_joints: [l_knee, r_knee]

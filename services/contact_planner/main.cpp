@@ -77,8 +77,6 @@ mc::rt::ConfigSchema schema() {
         "[m] a moving foot goes through stances with its sole this far above the higher placement; 0: none", 0.0);
   s.add("path.epsilon", 0.05, "[rad] CBiRRT step, eq. (21)", 1e-4, 1.0);
   s.add("path.null_space", true, "project steps into the null space of J_multi, eq. (22)");
-  s.add("path.free_contact_depth", mc::CbirrtOptions{}.free_contact_depth,
-        "[m] a free foot near a placement it leaves or takes may go this far into the surface there", 0.0, 0.05);
   s.add("path.time_limit", 5.0, "[s] per path (only with path.first_nodes: 0)", 0.01);
   s.add("path.first_nodes", int64_t{10000},
         "CBiRRT nodes of a transition's first attempt, doubling per retry: plans independent of the machine's "
@@ -411,7 +409,6 @@ int run(Service& svc) {
   o.swing_clearance = cfg.get<double>("path.swing_clearance");
   o.path.step = cfg.get<double>("path.epsilon");
   o.path.use_null_space = cfg.get<bool>("path.null_space");
-  o.path.free_contact_depth = cfg.get<double>("path.free_contact_depth");
   o.path.time_limit = cfg.get<double>("path.time_limit");
   o.first_path_nodes = static_cast<int>(cfg.get<int64_t>("path.first_nodes"));
   o.retries = static_cast<int>(cfg.get<int64_t>("retries"));

@@ -10,6 +10,7 @@
 #include "mc/cbirrt/cbirrt.hpp"
 #include "mc/model/kinematics.hpp"
 #include "model_fixtures.hpp"
+#include "stairs_fixture.hpp"
 
 namespace mc {
 namespace {
@@ -44,7 +45,8 @@ double constraint_error(const Model& m, const std::vector<Contact>& contacts, co
 }
 
 // Joint limits, quasi-static stability and collisions of one path point. Contacts may touch what
-// they stand on or hold; a free foot may graze its own support by up to 2 mm near its contact.
+// they stand on or hold; a free foot may graze its own support by up to 2 mm near its contact,
+// and touch it to any depth on its placement.
 void expect_valid_point(Fig5& f, const testing::Fig5Transition& t, const Eigen::VectorXd& q, double stability,
                         const std::string& where) {
   const Model& m = f.m;
@@ -77,8 +79,11 @@ void expect_valid_point(Fig5& f, const testing::Fig5Transition& t, const Eigen::
       if (k.type != Contact::Type::kUnilateral || !hit.environment) continue;
       const int foot = m.frames[m.frame(k.end_effector)].body;
       const auto own = f.checker.obstacles_near(k.pose.p, 0.005);
+      const Pose X = frame_pose(m, d, m.frame(k.end_effector));
+      const bool on_placement =
+          (X.p - k.pose.p).norm() < 1e-3 && log_so3(X.R.transpose() * k.pose.R).norm() < 1e-3;  // any depth
       grazing |= m.collisions[hit.shape].body == foot && std::count(own.begin(), own.end(), hit.other) &&
-                 hit.distance > -0.002;
+                 (on_placement || hit.distance > -0.002);
     }
     ASSERT_TRUE(grazing) << where << ": " << f.checker.describe(hit);
   }
@@ -100,6 +105,34 @@ void validate_path(Fig5& f, const testing::Fig5Transition& t, const CbirrtResult
     ASSERT_LE(constraint_error(f.m, t.leg.chain, mid), o.edge_tolerance + o.manifold_tolerance) << where << " chord";
     ASSERT_LE((r.path[i] - r.path[i - 1]).norm(), 2 * o.step) << where;
   }
+}
+
+// A sole standing 3 mm below the top of the ground's solid (perceived ground above the sole that
+// stands on it): as a path's end, on its placement, the free foot is valid, as the stance IK
+// holds it; 5 mm off that placement it is a collision (only 2 mm of grazing there).
+TEST(ChainValidity, AFreeFootOnItsPlacementMayTouchItsSurfaceToAnyDepth) {
+  const Model& m = toro();
+  Obstacle ground;
+  ground.name = "ground", ground.pose.p = Vec3(0, 0, -0.05), ground.size = Vec3(4, 4, 0.1);
+  CollisionChecker checker(m, {ground}, Configuration::neutral(m));
+  Contact left = testing::foot_contact("l_sole", "L1", Vec3(0.03, 0.095, 0));
+  Contact right = testing::foot_contact("r_sole", "R1", Vec3(0.03, -0.095, -0.003));
+  StanceSolver solver(m, testing::toro_stance_options());
+  solver.set_collision_checker(&checker);
+  const std::vector<Contact> holding = {left};  // the right foot about to lift off
+  const StanceResult stance = solver.solve({left, right}, testing::crouched_start(m), nullptr, &holding);
+  ASSERT_TRUE(stance.ok()) << stance.message;
+  ClosedChain chain(m, {left});
+  {
+    ChainValidity validity(m, {left}, &checker);
+    validity.allow_free({right});
+    EXPECT_EQ(validity.check(chain.anchored(stance.config.q), 1e-3), "");
+  }
+  Contact beside = right;
+  beside.pose.p.x() += 0.005;
+  ChainValidity validity(m, {left}, &checker);
+  validity.allow_free({beside});
+  EXPECT_NE(validity.check(chain.anchored(stance.config.q), 1e-3).find("collision r_foot - ground"), std::string::npos);
 }
 
 TEST(Cbirrt, Fig5ProblemsComeFromThePlanAndAreNotTrivial) {

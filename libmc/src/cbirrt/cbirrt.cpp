@@ -297,7 +297,7 @@ struct ChainProblem {
   ChainProblem(const Model& model, const std::vector<Contact>& contacts, CollisionChecker* checker,
                const Eigen::VectorXd& q_start, const Eigen::VectorXd& q_goal, const CbirrtOptions& options)
       : chain(model, contacts), validity(model, contacts, checker) {
-    validity.allow_free(options.free_contacts, options.free_contact_depth);
+    validity.allow_free(options.free_contacts);
     validity.set_force_options(options.force);
     problem = check_endpoint(chain, validity, "start", q_start, options.manifold_tolerance);
     if (problem.empty()) problem = check_endpoint(chain, validity, "goal", q_goal, options.manifold_tolerance);

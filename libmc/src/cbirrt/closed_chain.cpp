@@ -108,8 +108,9 @@ void ChainValidity::allow_free(const std::vector<Contact>& contacts, double dept
     const int body = model_.frames[frame].body;
     if (c.type == Contact::Type::kUnilateral) {
       auto it = std::find_if(free_feet_.begin(), free_feet_.end(), [&](const FreeFoot& f) { return f.body == body; });
-      if (it == free_feet_.end()) it = free_feet_.insert(free_feet_.end(), FreeFoot{body, frame, {}, {}});
+      if (it == free_feet_.end()) it = free_feet_.insert(free_feet_.end(), FreeFoot{body, frame, {}, {}, {}});
       it->contacts.push_back(c.pose.p);
+      it->poses.push_back(c.pose);
       if (checker_)
         for (int o : checker_->contact_surfaces(c.pose, true)) it->surfaces.push_back(o);
     } else if (checker_) {
@@ -119,6 +120,7 @@ void ChainValidity::allow_free(const std::vector<Contact>& contacts, double dept
 }
 
 std::string ChainValidity::check(const Configuration& config, double stability_tolerance) {
+  constexpr double kOnPlacement = 1e-3;  // [m, rad] a free foot this near a placement stands on it
   for (int j = 0; j < model_.nq(); ++j) {
     const Joint& jt = model_.joints[j];
     if (jt.has_position_limits && (config.q[j] < jt.lower - 1e-9 || config.q[j] > jt.upper + 1e-9))
@@ -136,11 +138,14 @@ std::string ChainValidity::check(const Configuration& config, double stability_t
         if (hit.distance < 0) return "collision " + checker_->describe(hit);
         continue;
       }
-      const Vec3 p = frame_pose(model_, data_, foot->frame).p;
-      bool near_contact = false;
-      for (const auto& c : foot->contacts) near_contact |= (p - c).norm() < near_;
+      const Pose X = frame_pose(model_, data_, foot->frame);
+      bool near_contact = false, on_placement = false;
+      for (const auto& c : foot->contacts) near_contact |= (X.p - c).norm() < near_;
+      for (const Pose& c : foot->poses)
+        on_placement |= (X.p - c.p).norm() < kOnPlacement && log_so3(X.R.transpose() * c.R).norm() < kOnPlacement;
       const bool own_surface =
           hit.environment && std::find(foot->surfaces.begin(), foot->surfaces.end(), hit.other) != foot->surfaces.end();
+      if (on_placement && own_surface) continue;
       if (near_contact && own_surface) {
         if (hit.distance <= -grazing_depth_) return "collision " + checker_->describe(hit);
         continue;

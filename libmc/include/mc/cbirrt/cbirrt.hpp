@@ -41,10 +41,7 @@ struct CbirrtOptions {
   double edge_tolerance = 1e-4;      // [m, rad] of a chord between consecutive path points
   int shortcut_attempts = 50;
   std::vector<Contact> free_contacts;  // of free end effectors that start or end the path in contact
-  // [m] how far a free foot near one of those contacts may go into the surface there (the
-  // perceived ground can lie millimetres above the sole that stands on it)
-  double free_contact_depth = 0.002;
-  ForceDistributionOptions force;  // of every node's stability check (e.g. its torque limits' scale)
+  ForceDistributionOptions force;      // of every node's stability check (e.g. its torque limits' scale)
 };
 
 struct CbirrtResult {

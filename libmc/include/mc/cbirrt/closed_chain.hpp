@@ -70,7 +70,9 @@ class ChainValidity {
   // stands on to within `depth` and keeps `near_clearance` from everything else (the next
   // riser: a toe that grazes it while lifting off hits it under any tracking error; 4 mm is
   // below the 5 mm the stance IK accepts, so its stances are valid ends), and elsewhere keeps
-  // `clearance` from everything.
+  // `clearance` from everything. A foot on one of these placements (within 1 mm and 1 mrad,
+  // the path's ends) may touch its surface to any depth, as the stance IK allows a sole on its
+  // support: the perceived ground can lie millimetres above the sole that stands on it.
   void allow_free(const std::vector<Contact>& contacts, double depth = 0.002, double clearance = 0.01,
                   double near = 0.05, double near_clearance = 0.004);
   // The stability check's force distribution (its torque limits' scale, weights).
@@ -84,6 +86,7 @@ class ChainValidity {
   struct FreeFoot {
     int body = 0, frame = 0;
     std::vector<Vec3> contacts;  // where it lifts off or touches down
+    std::vector<Pose> poses;     // ... the sole's poses there
     std::vector<int> surfaces;   // the obstacles these contacts are on
   };
   std::vector<FreeFoot> free_feet_;
