@@ -367,12 +367,15 @@ bool changed_to(const SupervisedLoop& s, const std::string& part) {
   return false;
 }
 
-// A 30 N push for 0.13 s leaves a residual beyond the bound (7.5 N) for tenths of a second (up
-// to 14 N): the plan pauses, the robot settles on the reference of that instant, and the plan
-// goes on to its end (holding at the residual's first tick, as the supervisor did, stopped it).
+// A 52 N push for 0.13 s leaves a residual beyond the bound (7.5 N) for tenths of a second: the
+// plan pauses, the robot settles on the reference of that instant, and the plan goes on to its
+// end (holding at the residual's first tick, as the supervisor did, stopped it). The single-
+// support stance of the plan is the robustness pass's, its CoM over the sole's middle: 45 N
+// leaves no residual beyond the bound (30 N did on the margin's stance), 60 N one the pause
+// cannot wait out.
 TEST(Supervisor, PausesThePlanThroughAResidualAndResumesIt) {
   SupervisedLoop s("stairs_paper", only_the_qp_rule());
-  const ResidualRun r = push_in_single_support(s, 30, 0.13, 30000);
+  const ResidualRun r = push_in_single_support(s, 52, 0.13, 30000);
   ASSERT_TRUE(r.pushed) << "the plan has no single support";
   EXPECT_LT(r.worst_before, 1e-6);
   EXPECT_GT(r.ticks_beyond, 100) << "the push must leave a residual beyond the bound";
