@@ -56,6 +56,11 @@ add_library(mc_steps src/steps/step_set.cpp src/steps/support_index.cpp src/step
 target_include_directories(mc_steps PUBLIC include)
 target_link_libraries(mc_steps PUBLIC mc_stance Threads::Threads)
 
+# Terrain families as multi-contact planning problems (Sec. III -> V): tests and benches.
+add_library(mc_families src/families/terrain_problem.cpp)
+target_include_directories(mc_families PUBLIC include)
+target_link_libraries(mc_families PUBLIC mc_steps mc_plan)
+
 # Multi-contact balancing (Sec. VI, eqs. 23-28) and plan references.
 add_library(mc_control src/control/balance_controller.cpp src/control/plan_reference.cpp src/control/plan_follower.cpp
   src/control/supervisor.cpp)

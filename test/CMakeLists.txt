@@ -139,6 +139,12 @@ target_include_directories(mc_plan_validator PUBLIC support)
 target_link_libraries(mc_plan_validator PUBLIC mc_plan)
 target_link_libraries(test_libmc_sequence PRIVATE mc_plan_validator)
 
+add_executable(test_libmc_families libmc/test_terrain_problem.cpp)
+target_link_libraries(test_libmc_families PRIVATE mc_families mc_sim mc_plan_validator GTest::gtest_main)
+target_include_directories(test_libmc_families PRIVATE libmc support)
+target_compile_definitions(test_libmc_families PRIVATE MC_CONFIG_DIR="${MC_CONFIG_DIR}")
+gtest_discover_tests(test_libmc_families DISCOVERY_MODE PRE_TEST)
+
 add_executable(test_contact_planner_udp integration/test_contact_planner_udp.cpp)
 target_link_libraries(test_contact_planner_udp PRIVATE mc_convert mc_plan_validator GTest::gtest_main)
 target_include_directories(test_contact_planner_udp PRIVATE support)

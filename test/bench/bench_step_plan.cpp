@@ -13,16 +13,13 @@
 #include <chrono>
 #include <cmath>
 #include <cstdio>
-#include <fstream>
 #include <string>
-#include <thread>
 #include <vector>
 
-#include "capability_config.hpp"
+#include "capability_map_file.hpp"
 #include "mc/model/urdf_loader.hpp"
 #include "mc/steps/footstep_search.hpp"
 #include "mc/steps/terrain_family.hpp"
-#include "model_file.hpp"
 
 namespace {
 
@@ -51,29 +48,12 @@ int main(int argc, char** argv) {
   try {
     const mc::Model model = mc::load_urdf_file(urdf);
     const mc::CapabilityConfig cfg = mc::load_capability_config(options);
-    const std::string hash = mc::read_robot_model(urdf).content_hash, key = cfg.options.key(hash, cfg.grid);
-    mc::CapabilityMap map;
-    bool fresh = false;
-    if (std::ifstream(map_path).good()) {
-      map = mc::CapabilityMap::load(map_path);
-      fresh = map.key == key && map.model_hash == hash;
-    }
-    if (!fresh) {
-      std::printf("no capability map of this model and these options at %s: building it (scripts/mc capability)\n",
-                  map_path.c_str());
-      std::fflush(stdout);
-      const int threads = static_cast<int>(std::max(1u, std::thread::hardware_concurrency()));
-      map = mc::build_capability_map(model, hash, cfg.options, cfg.grid, threads);
-      map.save(map_path);
-    }
+    const mc::CapabilityMap map = mc::testing::load_or_build_capability_map(model, urdf, cfg, map_path);
     std::printf("capability map: %zu of %lld candidates reachable, built in %.0f s on %d threads\n",
                 map.reachable.size(), static_cast<long long>(map.validated), map.build_seconds, map.threads);
     std::printf("BENCH capability_map_build %.1f s\n", map.build_seconds);
 
-    mc::FootstepSearchParams p;  // config/services/step_planner.yaml's; the sole from capability.yaml
-    p.foot.length = cfg.options.sole_contact.rect_max.x() - cfg.options.sole_contact.rect_min.x();
-    p.foot.width = cfg.options.sole_contact.rect_max.y() - cfg.options.sole_contact.rect_min.y();
-    p.foot.margin = 0.01;
+    const mc::FootstepSearchParams p = mc::testing::search_params(cfg);
     const mc::FootstepSearch search(map.steps(), p);
     std::printf("step set: %zu candidates in %zu columns, reach %.3f m\n", search.steps().candidates(),
                 search.steps().columns(mc::Foot::kLeft).size(), search.steps().reach());

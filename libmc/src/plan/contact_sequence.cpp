@@ -1,6 +1,7 @@
 #include "mc/plan/contact_sequence.hpp"
 
 #include <algorithm>
+#include <cmath>
 #include <stdexcept>
 
 namespace mc {
@@ -113,6 +114,25 @@ ContactSequence build_contact_sequence(const ContactSet& initial, const std::vec
     push(placed);
   }
   return seq;
+}
+
+std::vector<Contact> rail_grasps(const Vec3& a, const Vec3& b, const std::string& hand, double spacing,
+                                 double end_margin, int first_label) {
+  std::vector<Contact> out;
+  const double length = (b - a).norm();
+  if (spacing <= 0 || length < 2 * end_margin) return out;
+  const Vec3 axis = (b - a) / length;
+  // the candidates' span, centred between the margins
+  const int n = static_cast<int>(std::floor((length - 2 * end_margin) / spacing + 1e-9)) + 1;
+  const double first = 0.5 * (length - (n - 1) * spacing);
+  for (int k = 0; k < n; ++k) {
+    Contact c;
+    c.end_effector = hand, c.type = Contact::Type::kBilateral;
+    c.label = "H" + std::to_string(first_label + k);
+    c.pose.p = a + (first + k * spacing) * axis;
+    out.push_back(c);
+  }
+  return out;
 }
 
 }  // namespace mc

@@ -48,6 +48,28 @@ struct Course {
     note(format(
         sign > 0 ? "%.0f steps up of %.3f m rise and %.3f m tread" : "%.0f steps down of %.3f m rise and %.3f m tread",
         n, rise, tread));
+    if (r.rails) {
+      // The noses' line: up, through each tread's near edge; down, through its far edge.
+      auto nose_z = [&](double at) {
+        return sign > 0 ? z + rise * (1 + (at - x) / tread) : z - rise * (at - x) / tread;
+      };
+      const int sides = uniform_int(0, 3);  // bit 0: left, bit 1: right
+      for (int side = 0; side < 2; ++side) {
+        if (!(sides & (1 << side))) continue;
+        TerrainRail rail;
+        rail.side = side == 0 ? "left" : "right";
+        const double y = (side == 0 ? 1 : -1) * (0.5 + r.rail_offset);
+        const double x0 = x - r.rail_overhang, x1 = x + n * tread + r.rail_overhang;
+        rail.a = Vec3(x0, y, nose_z(x0) + r.rail_height);
+        rail.b = Vec3(x1, y, nose_z(x1) + r.rail_height);
+        rail.radius = r.rail_radius;
+        t.rails.push_back(rail);
+      }
+      note(sides == 0   ? "no rail"
+           : sides == 1 ? "a rail on the left"
+           : sides == 2 ? "a rail on the right"
+                        : "rails on both sides");
+    }
     z += sign * rise * (n + 1);  // the landing after the last step is one rise further
     return x + n * tread;
   }
@@ -58,8 +80,9 @@ struct Course {
       const double gap = uniform(r.gap_min, r.gap_max), side = uniform(r.stone_min, r.stone_max);
       at += gap;
       total_gap += gap;
+      const double shift = r.stone_lateral > 0 ? uniform(-r.stone_lateral, r.stone_lateral) : 0.0;
       for (int lane = 0; lane < 2; ++lane) {
-        const double y0 = lane ? -0.02 - side : 0.02, h = uniform(-r.stone_height, r.stone_height);
+        const double y0 = (lane ? -0.02 - side : 0.02) + shift, h = uniform(-r.stone_height, r.stone_height);
         rect(at, at + side, y0, y0 + side, z + h);
       }
       at += side;
@@ -84,8 +107,13 @@ struct Course {
     rect(x, x + length, -1.5, 1.5, z);
     for (int k = 0; k < blocks; ++k) {
       const double x0 = uniform(x + 0.3, x + length - 0.6), y0 = uniform(-0.9, 0.9);
-      rect(x0, x0 + uniform(r.block_min, r.block_max), y0, y0 + uniform(r.block_min, r.block_max),
-           z + uniform(r.block_height_min, r.block_height_max));
+      const double lx = uniform(r.block_min, r.block_max), ly = uniform(r.block_min, r.block_max);
+      const double h = uniform(r.block_height_min, r.block_height_max);
+      if (r.block_max_yaw > 0)
+        t.surfaces.push_back(terrain_turned_rect(next_id++, x0 + 0.5 * lx, y0 + 0.5 * ly, lx, ly,
+                                                 uniform(-r.block_max_yaw, r.block_max_yaw), z + h));
+      else
+        rect(x0, x0 + lx, y0, y0 + ly, z + h);
     }
     note(format("%.0f blocks over %.1f m", blocks, length));
     return x + length;
@@ -105,6 +133,7 @@ struct Course {
       s.centroid = move(s.centroid);
       s.normal = R * s.normal;
     }
+    for (TerrainRail& rail : t.rails) rail.a = move(rail.a), rail.b = move(rail.b);
     for (Pose* p : {&t.start_left, &t.start_right, &t.goal}) {
       p->p = move(p->p);
       p->R = R * p->R;
@@ -123,6 +152,32 @@ StepSurface terrain_rect(int64_t id, double x0, double x1, double y0, double y1,
   s.centroid = at(0.5 * (x0 + x1), 0.5 * (y0 + y1));
   s.normal = Vec3(-std::sin(pitch), 0, std::cos(pitch));
   return s;
+}
+
+StepSurface terrain_turned_rect(int64_t id, double cx, double cy, double lx, double ly, double yaw, double z) {
+  StepSurface s;
+  s.id = id;
+  const Eigen::Vector2d u(std::cos(yaw), std::sin(yaw)), v(-u.y(), u.x()), c(cx, cy);
+  for (const auto& [a, b] : {std::pair(-1, -1), std::pair(1, -1), std::pair(1, 1), std::pair(-1, 1)}) {
+    const Eigen::Vector2d p = c + 0.5 * a * lx * u + 0.5 * b * ly * v;
+    s.polygon.emplace_back(p.x(), p.y(), z);
+  }
+  s.centroid = Vec3(cx, cy, z);
+  return s;
+}
+
+TerrainRanges planner_terrain_ranges() {
+  TerrainRanges r;
+  r.rise_min = 0.05, r.rise_max = 0.18;
+  r.tread_min = 0.22, r.tread_max = 0.35;
+  r.stairs_min = 3, r.stairs_max = 6;
+  r.rails = true;
+  r.ramp_pitch_min = 0.0, r.ramp_pitch_max = 15 * kPi / 180;
+  r.gap_min = 0.05, r.gap_max = 0.4;
+  r.stone_lateral = 0.1;
+  r.block_height_min = 0.02, r.block_height_max = 0.08;
+  r.block_max_yaw = kPi;
+  return r;
 }
 
 const std::vector<std::string>& terrain_families() {

@@ -38,4 +38,11 @@ struct SequenceOptions {
 ContactSequence build_contact_sequence(const ContactSet& initial, const std::vector<Contact>& footsteps,
                                        const std::vector<Contact>& hands, const SequenceOptions& options = {});
 
+// Hand candidates on a rail's axis from `a` to `b` (any direction and inclination): every
+// `spacing` from `end_margin` after `a` to `end_margin` before `b`, bilateral contacts of `hand`
+// labelled H<first_label>, H<first_label + 1>, ... Empty when the rail is shorter than twice
+// the margin.
+std::vector<Contact> rail_grasps(const Vec3& a, const Vec3& b, const std::string& hand, double spacing,
+                                 double end_margin, int first_label = 1);
+
 }  // namespace mc
