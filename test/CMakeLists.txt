@@ -163,6 +163,10 @@ add_executable(test_task_file services/test_task_file.cpp)
 target_link_libraries(test_task_file PRIVATE mc_contact_planner_task GTest::gtest_main)
 target_compile_definitions(test_task_file PRIVATE MC_CONFIG_DIR="${MC_CONFIG_DIR}")
 gtest_discover_tests(test_task_file DISCOVERY_MODE PRE_TEST)
+add_executable(test_plan_task services/test_plan_task.cpp)
+target_link_libraries(test_plan_task PRIVATE mc_contact_planner_task mc_model GTest::gtest_main)
+target_compile_definitions(test_plan_task PRIVATE MC_CONFIG_DIR="${MC_CONFIG_DIR}")
+gtest_discover_tests(test_plan_task DISCOVERY_MODE PRE_TEST)
 
 # Control: the balancing controller around the simulation, in one process.
 add_executable(test_control control/test_balance_closed_loop.cpp control/test_supervisor.cpp)

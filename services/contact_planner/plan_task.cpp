@@ -36,11 +36,11 @@ Pose yaw_pose(const Vec3& p, double yaw) {
   return x;
 }
 
-// The point of a shape's axis at world x (handrails run along x).
-std::string point_on_axis(const shape_t& s, double x, Vec3& out) {
+// The point of a shape's axis where it crosses world x (a rail in any direction but across x).
+std::string point_at_x(const shape_t& s, double x, Vec3& out) {
   const Pose X = convert::to_pose(s.pose);
   const Vec3 axis = X.R.col(2);
-  if (std::fabs(axis.x()) < 1e-6) return "its axis does not run along x";
+  if (std::fabs(axis.x()) < 1e-6) return "its axis runs across world x: give s or spacing instead of x";
   const double t = (x - X.p.x()) / axis.x();
   if (std::fabs(t) > 0.5 * s.size[2]) return "x = " + std::to_string(x) + " is beyond its ends";
   out = X.p + t * axis;
@@ -52,12 +52,31 @@ std::string task_hands(const Task& task, const std::string& path, const scene_t&
   for (const auto& h : task.hands) {
     const shape_t* rail = convert::find_shape(scene, h.along);
     if (!rail) return path + ": no shape '" + h.along + "' in scene '" + scene.name + "'";
+    if (rail->type != shape_t::CYLINDER) return path + ": hand candidates on '" + h.along + "': not a cylinder";
+    const Pose X = convert::to_pose(rail->pose);
+    const double half = 0.5 * rail->size[2];
+    const Vec3 a = X.p - half * X.R.col(2), b = X.p + half * X.R.col(2);
+    std::vector<Vec3> points;
     for (double x : h.x) {
+      Vec3 p;
+      if (const std::string err = point_at_x(*rail, x, p); !err.empty())
+        return path + ": hand candidate on '" + h.along + "': " + err;
+      points.push_back(p);
+    }
+    for (double s : h.s) {
+      if (std::fabs(s) > half)
+        return path + ": hand candidate on '" + h.along + "': s = " + std::to_string(s) + " is beyond its ends (+-" +
+               std::to_string(half) + ")";
+      points.push_back(X.p + s * X.R.col(2));
+    }
+    if (h.spacing > 0)
+      for (const Contact& c : rail_grasps(a, b, h.end_effector, h.spacing, 0.1)) points.push_back(c.pose.p);
+    if (points.empty()) return path + ": no hand candidate fits on '" + h.along + "'";
+    for (const Vec3& p : points) {
       Contact c;
       c.end_effector = h.end_effector, c.label = "H" + std::to_string(hands.size() + 1);
       c.type = Contact::Type::kBilateral;
-      if (const std::string err = point_on_axis(*rail, x, c.pose.p); !err.empty())
-        return path + ": hand candidate on '" + h.along + "': " + err;
+      c.pose.p = p;
       hands.push_back(c);
     }
   }
@@ -145,7 +164,8 @@ PlanTask make_plan_task(const Model& model, const CollisionChecker& checker, con
       for (const auto& f : task.footsteps)
         footsteps.push_back(foot(f.left ? options.left_frame : options.right_frame,
                                  (f.left ? "L" : "R") + std::to_string(++count[f.left ? 0 : 1]),
-                                 yaw_pose(f.position, f.yaw), options));
+                                 f.has_orientation ? Pose{f.orientation, f.position} : yaw_pose(f.position, f.yaw),
+                                 options));
       if (const std::string err = task_hands(task, path, scene, hands); !err.empty()) return out.error = err, out;
     }
     out.sequence = build_contact_sequence(initial, footsteps, hands, options.sequence);

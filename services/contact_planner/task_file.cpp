@@ -2,6 +2,7 @@
 
 #include <yaml-cpp/yaml.h>
 
+#include <Eigen/Geometry>
 #include <algorithm>
 #include <cmath>
 #include <fstream>
@@ -72,7 +73,7 @@ Task parse_task(const std::string& yaml, const std::string& origin) {
   for (size_t i = 0; root["footsteps"] && i < root["footsteps"].size(); ++i) {
     const YAML::Node f = root["footsteps"][i];
     const std::string where = "footsteps[" + std::to_string(i) + "]";
-    only_keys(f, {"foot", "position", "yaw"}, origin, where);
+    only_keys(f, {"foot", "position", "yaw", "orientation"}, origin, where);
     TaskFootstep s;
     const std::string foot = f["foot"] ? f["foot"].as<std::string>() : "";
     if (foot != "left" && foot != "right") fail(origin, where, "foot must be left or right, not '" + foot + "'");
@@ -86,6 +87,19 @@ Task parse_task(const std::string& yaml, const std::string& origin) {
         fail(origin, where + ".yaw", "not a number");
       }
     }
+    if (f["orientation"]) {
+      if (f["yaw"]) fail(origin, where, "give yaw or orientation, not both");
+      const auto q = numbers(f["orientation"], 4, origin, where + ".orientation");
+      const Eigen::Quaterniond quat(q[0], q[1], q[2], q[3]);
+      if (std::fabs(quat.norm() - 1) > 1e-3)
+        fail(origin, where + ".orientation", "not a unit quaternion (w, x, y, z): norm " + std::to_string(quat.norm()));
+      s.orientation = quat.normalized().toRotationMatrix();
+      s.has_orientation = true;
+      if (s.orientation(2, 2) < 0.5)
+        fail(origin, where + ".orientation",
+             "the sole's z axis points " + std::to_string(std::acos(s.orientation(2, 2))) +
+                 " rad from up (at most 1.047)");
+    }
     t.footsteps.push_back(s);
   }
   if (root["hands"]) {
@@ -93,12 +107,22 @@ Task parse_task(const std::string& yaml, const std::string& origin) {
     for (size_t i = 0; i < root["hands"].size(); ++i) {
       const YAML::Node h = root["hands"][i];
       const std::string where = "hands[" + std::to_string(i) + "]";
-      only_keys(h, {"end_effector", "along", "x"}, origin, where);
+      only_keys(h, {"end_effector", "along", "x", "s", "spacing"}, origin, where);
       TaskHands hands;
       if (!h["end_effector"] || !h["along"]) fail(origin, where, "needs end_effector and along");
       hands.end_effector = h["end_effector"].as<std::string>();
       hands.along = h["along"].as<std::string>();
-      hands.x = numbers(h["x"], 0, origin, where + ".x");
+      if (!!h["x"] + !!h["s"] + !!h["spacing"] != 1) fail(origin, where, "needs exactly one of x, s and spacing");
+      if (h["x"]) hands.x = numbers(h["x"], 0, origin, where + ".x");
+      if (h["s"]) hands.s = numbers(h["s"], 0, origin, where + ".s");
+      if (h["spacing"]) {
+        try {
+          hands.spacing = h["spacing"].as<double>();
+        } catch (const YAML::Exception&) {
+          fail(origin, where + ".spacing", "not a number");
+        }
+        if (!(hands.spacing >= 0.05)) fail(origin, where + ".spacing", "at least 0.05 m");
+      }
       t.hands.push_back(hands);
     }
   }

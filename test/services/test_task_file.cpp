@@ -82,5 +82,33 @@ TEST(TaskFile, HandsAndAGoalWithoutFootsteps) {
   EXPECT_DOUBLE_EQ(t.goal_yaw, 0.1);
 }
 
+// Full sole poses (a tilted surface) and hand candidates on rails of any direction.
+TEST(TaskFile, TiltedSolesAndHandsAlongAnAxisOrEverySpacing) {
+  const Task t = parse_task(
+      "scene: s\nfootsteps: [{foot: right, position: [1, -0.1, 0.1], orientation: [0.9961947, 0, -0.0871557, 0]}]\n"
+      "hands: [{end_effector: r_grasp, along: rail, s: [-0.4, 0.4]}, {end_effector: l_grasp, along: r2, spacing: "
+      "0.25}]",
+      "t.yaml");
+  ASSERT_EQ(t.footsteps.size(), 1u);
+  ASSERT_TRUE(t.footsteps[0].has_orientation);
+  // 10 degrees about -y: the sole's z axis tilts toward +x... by exactly that angle
+  EXPECT_NEAR(std::acos(t.footsteps[0].orientation(2, 2)), 10 * M_PI / 180, 1e-6);
+  ASSERT_EQ(t.hands.size(), 2u);
+  EXPECT_EQ(t.hands[0].s, (std::vector<double>{-0.4, 0.4}));
+  EXPECT_DOUBLE_EQ(t.hands[1].spacing, 0.25);
+  const std::string step = "scene: s\nfootsteps: [{foot: left, position: [0, 0, 0], ";
+  EXPECT_NE(error_of(step + "yaw: 0, orientation: [1, 0, 0, 0]}]").find("give yaw or orientation, not both"),
+            std::string::npos);
+  EXPECT_NE(error_of(step + "orientation: [1, 1, 0, 0]}]").find("footsteps[0].orientation: not a unit quaternion"),
+            std::string::npos);
+  EXPECT_NE(error_of(step + "orientation: [0, 1, 0, 0]}]").find("rad from up"), std::string::npos);
+  EXPECT_NE(error_of("scene: s\nhands: [{end_effector: l_grasp, along: r, x: [0.1], s: [0]}]")
+                .find("hands[0]: needs exactly one of x, s and spacing"),
+            std::string::npos);
+  EXPECT_NE(error_of("scene: s\nhands: [{end_effector: l_grasp, along: r, spacing: 0.01}]")
+                .find("hands[0].spacing: at least 0.05 m"),
+            std::string::npos);
+}
+
 }  // namespace
 }  // namespace mc
