@@ -238,5 +238,36 @@ TEST(SequencePlanner, InfeasibleRequestsFailWithTheTransitionAndTheReason) {
   EXPECT_LT(std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count(), 60.0);
 }
 
+// A step no stance reaches (1.2 m ahead): the planner backs up to the transition before it and
+// plans it anew, `backtracks` times, and the failure names every failed try; without
+// backtracking it names one.
+TEST(SequencePlanner, BacksUpBeforeFailingAndNamesEveryTry) {
+  const Model& m = toro();
+  CollisionChecker checker(m, testing::stairs_obstacles(), Configuration::neutral(m));
+  const ContactSet initial = {foot_contact("l_sole", "L1", Vec3(0.03, 0.095, 0)),
+                              foot_contact("r_sole", "R1", Vec3(0.03, -0.095, 0))};
+  const ContactSequence seq =
+      build_contact_sequence(initial, {foot_contact("r_sole", "R2", Vec3(1.23, -0.4, 0))}, {});
+  ASSERT_EQ(seq.size(), 3u);  // [L1,R1] -> [L1] -> [L1,R2]
+  SequencePlanOptions o;
+  o.stance = testing::toro_stance_options();
+  o.retries = 1;
+  for (const int backtracks : {0, 2}) {
+    o.backtracks = backtracks;
+    const SequencePlan plan = plan_sequence(m, &checker, seq, testing::crouched_start(m), o);
+    ASSERT_FALSE(plan.ok);
+    EXPECT_EQ(plan.backtracks, backtracks);
+    // the failing transition, and before it, each one that made the planner back up
+    size_t named = 0;
+    for (size_t at = 0; (at = plan.message.find("transition 1 [L1] -> [L1,R2] failed", at)) != std::string::npos; ++at)
+      ++named;
+    EXPECT_EQ(named, static_cast<size_t>(backtracks) + 1) << plan.message;
+    EXPECT_EQ(plan.message.find("backed up after") != std::string::npos, backtracks > 0) << plan.message;
+    // the accepted transition before it was planned anew with other seeds each time
+    ASSERT_EQ(plan.transitions.size(), 2u);
+    EXPECT_EQ(plan.transitions[1].attempts, o.retries + 1);
+  }
+}
+
 }  // namespace
 }  // namespace mc

@@ -33,6 +33,20 @@ ContactSet set_intersection(const ContactSet& a, const ContactSet& b) {
   return out;
 }
 
+std::string join(const std::vector<std::string>& parts, const std::string& sep) {
+  std::string out;
+  for (const auto& p : parts) out += (out.empty() ? "" : sep) + p;
+  return out;
+}
+
+// An accepted transition: its joint path, the nodes that are the IK's stances, and the stance
+// shared with the next set, where the next transition starts.
+struct PlannedTransition {
+  std::vector<Eigen::VectorXd> path;
+  std::map<size_t, ComConfiguration> stances;
+  ComConfiguration end;
+};
+
 // The set with a unilateral contact first: the anchor of the closed chain.
 ContactSet anchored_first(ContactSet s) {
   std::stable_partition(s.begin(), s.end(), [](const Contact& c) { return c.type == Contact::Type::kUnilateral; });
@@ -199,43 +213,33 @@ SequencePlan plan_all_transitions(const Model& model, CollisionChecker* checker,
     plan.message = "stance for " + describe(sequence[0]) + ": " + first.message;
     return plan;
   }
-  // paths[k]: the joint path in S_k from y_{k-1} to y_k (k = 0: from the start stance)
-  std::vector<std::vector<Eigen::VectorXd>> paths;
-  // per path, its nodes that are stances of the IK (its ends, lift-then-step vias): published
-  // from the IK's configuration, whose e_qp the IK brought to zero, rather than re-anchored
-  std::vector<std::map<size_t, ComConfiguration>> stances;
-  ComConfiguration previous = first.y;
+  // Transition k in round r (the r-th time it is planned anew after backing up): a stance
+  // shared by S_k and S_k+1, then CBiRRT's path in S_k from `previous` to it.
   std::mt19937_64 rng(options.stance.seed);
-  for (size_t k = 0; k + 1 < sequence.size(); ++k) {
+  enum class Outcome { kPlanned, kFailed, kOutOfTime };
+  auto plan_transition = [&](size_t k, int round, const ComConfiguration& previous, TransitionStats& stats,
+                             PlannedTransition& out, std::string& reason) {
     const ContactSet both = set_union(sequence[k], sequence[k + 1]);
     const ContactSet support = set_intersection(sequence[k], sequence[k + 1]);
     const ContactSet chain_set = anchored_first(sequence[k]);
-    const std::string transition = describe(sequence[k]) + " -> " + describe(sequence[k + 1]);
-    std::string reason;
-    bool done = false;
-    plan.transitions.emplace_back();
-    TransitionStats& stats = plan.transitions.back();
-    stats.name = transition;
-    for (int attempt = 0; attempt <= options.retries && !done; ++attempt) {
-      if (elapsed() > options.time_limit) {
-        plan.message = "transition " + std::to_string(k) + " " + transition + ": out of time (" +
-                       std::to_string(options.time_limit) + " s)";
-        return plan;
-      }
-      // a new initial condition for the IK on every retry (Sec. V-D), further away each time
+    for (int attempt = 0; attempt <= options.retries; ++attempt) {
+      if (elapsed() > options.time_limit) return Outcome::kOutOfTime;
+      // a new initial condition for the IK on every retry (Sec. V-D), further away each time;
+      // a round after backing up draws seeds of its own
+      const int draw = attempt + round * (options.retries + 1);
       StanceOptions so = options.stance;
-      so.seed = options.stance.seed + 7919 * static_cast<uint64_t>(attempt) + k;
+      so.seed = options.stance.seed + 7919 * static_cast<uint64_t>(draw) + k;
       StanceSolver retry_solver(model, so);
       retry_solver.set_collision_checker(checker);
       ComConfiguration initial = previous;
-      if (attempt > 0) {
-        std::normal_distribution<double> n(0.0, 0.05 * attempt);
+      if (attempt + round > 0) {
+        std::normal_distribution<double> n(0.0, 0.05 * (attempt + round));
         for (int j = 0; j < model.nq(); ++j) initial.q[j] += n(rng);
       }
-      // the weak attraction to the previous stance only on the first attempt
+      // the weak attraction to the previous stance only on the first attempt of the first round
       ++stats.attempts;
       const auto stance_start = Clock::now();
-      const StanceResult shared = retry_solver.solve(both, initial, attempt == 0 ? &previous : nullptr, &support);
+      const StanceResult shared = retry_solver.solve(both, initial, draw == 0 ? &previous : nullptr, &support);
       stats.stance_time += seconds_since(stance_start);
       stats.stance_iterations += shared.iterations, stats.stance_restarts += shared.restarts;
       if (!shared.ok()) {
@@ -244,7 +248,7 @@ SequencePlan plan_all_transitions(const Model& model, CollisionChecker* checker,
         continue;
       }
       CbirrtOptions po = options.path;
-      po.seed = options.path.seed + 104729 * static_cast<uint64_t>(attempt) + k;
+      po.seed = options.path.seed + 104729 * static_cast<uint64_t>(draw) + k;
       po.free_contacts = free_contacts(sequence, k);
       // a foot's move through its lift-then-step stances; directly when they or their paths fail
       std::vector<ComConfiguration> through{previous};
@@ -298,19 +302,71 @@ SequencePlan plan_all_transitions(const Model& model, CollisionChecker* checker,
         stats.failures.push_back(reason);
         continue;
       }
-      paths.push_back(path.path);
-      stances.push_back(std::move(path_stances));
-      stats.path_nodes = static_cast<int>(path.path.size());
+      out.path = std::move(path.path);
+      out.stances = std::move(path_stances);
+      out.end = shared.y;
+      stats.path_nodes = static_cast<int>(out.path.size());
       stats.legs = std::move(legs);
-      previous = shared.y;
-      done = true;
-      if (options.progress) options.progress(k + 1, sequence.size() - 1, transition);
+      return Outcome::kPlanned;
     }
-    if (!done) {
-      plan.message = "transition " + std::to_string(k) + " " + transition + " failed after " +
-                     std::to_string(options.retries + 1) + " attempts: " + reason;
+    return Outcome::kFailed;
+  };
+
+  // Transitions in order. When one fails from an accepted stance, the one before it is planned
+  // anew (new seeds: another shared stance to start from), at most backtrack_depth transitions
+  // behind the furthest reached and backtracks times in all (item 3 of issue 15); the failure
+  // then names every transition that failed on the way.
+  std::vector<PlannedTransition> planned;  // transitions 0 .. k-1, accepted
+  std::vector<int> rounds(sequence.size() - 1, 0);
+  std::vector<std::string> tried;  // the failures that made the planner back up
+  int backtracks = 0;
+  size_t furthest = 0;
+  for (size_t k = 0; k + 1 < sequence.size();) {
+    const std::string transition = describe(sequence[k]) + " -> " + describe(sequence[k + 1]);
+    plan.transitions.resize(k);
+    plan.transitions.emplace_back();
+    TransitionStats& stats = plan.transitions.back();
+    stats.name = transition;
+    PlannedTransition result;
+    std::string reason;
+    const Outcome outcome = plan_transition(k, rounds[k], k == 0 ? first.y : planned[k - 1].end, stats, result, reason);
+    const std::string after = tried.empty() ? "" : " (backed up after: " + join(tried, "; ") + ")";
+    if (outcome == Outcome::kOutOfTime) {
+      plan.message = "transition " + std::to_string(k) + " " + transition + ": out of time (" +
+                     std::to_string(options.time_limit) + " s)" + after;
+      plan.backtracks = backtracks;
       return plan;
     }
+    if (outcome == Outcome::kPlanned) {
+      planned.resize(k);
+      planned.push_back(std::move(result));
+      if (options.progress) options.progress(k + 1, sequence.size() - 1, transition);
+      furthest = std::max(furthest, ++k);
+      continue;
+    }
+    const std::string failure = "transition " + std::to_string(k) + " " + transition + " failed after " +
+                                std::to_string(options.retries + 1) + " attempts: " + reason;
+    ++rounds[k];
+    if (k > 0 && backtracks < options.backtracks &&
+        furthest - (k - 1) <= static_cast<size_t>(options.backtrack_depth)) {
+      tried.push_back(failure);
+      ++backtracks;
+      ++rounds[--k];  // plan the transition before anew
+      continue;
+    }
+    plan.message = failure + after;
+    plan.backtracks = backtracks;
+    return plan;
+  }
+  plan.backtracks = backtracks;
+  // paths[k]: the joint path in S_k from y_{k-1} to y_k (k = 0: from the start stance); per
+  // path, its nodes that are stances of the IK (its ends, lift-then-step vias): published from
+  // the IK's configuration, whose e_qp the IK brought to zero, rather than re-anchored
+  std::vector<std::vector<Eigen::VectorXd>> paths;
+  std::vector<std::map<size_t, ComConfiguration>> stances;
+  for (PlannedTransition& t : planned) {
+    paths.push_back(std::move(t.path));
+    stances.push_back(std::move(t.stances));
   }
 
   // ----- waypoints: every path node with its configuration and wrenches

@@ -4,8 +4,10 @@
 // S_k u S_k+1 and is held by S_k n S_k+1 (found by the stance IK). Between y_k-1 and y_k the
 // robot stays in S_k; CBiRRT with J_multi plans that path on S_k's closed chain (moving an end
 // effector to its next contact, or moving the CoM). When a stance or a path fails, the step is
-// retried with new IK seeds and larger perturbations; a failed plan names the transition and
-// the constraint. The result is timed by a minimum-jerk interpolation of [y, F].
+// retried with new IK seeds and larger perturbations; when its retries fail, the planner backs up
+// and plans the transitions before it anew (a bounded depth and number of times); a failed plan
+// names the transitions that failed and the constraint. The result is timed by a minimum-jerk
+// interpolation of [y, F].
 #pragma once
 
 #include <functional>
@@ -23,6 +25,11 @@ struct SequencePlanOptions {
   StanceOptions stance;
   CbirrtOptions path;
   int retries = 4;  // new IK seeds per failed transition
+  // When a transition fails after its retries, the one before it is planned anew (other seeds,
+  // so another stance to start from), reaching back at most backtrack_depth transitions behind
+  // the furthest one reached, and at most `backtracks` times per plan; 0: no backtracking.
+  int backtrack_depth = 2;
+  int backtracks = 4;
   // CBiRRT's budget on a transition's first attempt [s], doubling with each retry up to
   // path.time_limit: a path between two stances takes tens of milliseconds, or, when a stance
   // sits in a pocket of its chain's manifold, is not found in any time; new stances are cheaper.
@@ -109,7 +116,8 @@ struct SequencePlan {
   ContactSequence sequence;
   std::vector<PlanWaypoint> waypoints;       // the path nodes, timed
   double planning_time = 0;                  // [s]
-  std::vector<TransitionStats> transitions;  // those attempted, in order
+  std::vector<TransitionStats> transitions;  // those accepted, in order, and the one that failed
+  int backtracks = 0;                        // transitions planned anew after a later one failed
   double duration = 0;                       // [s] of the motion
 };
 
