@@ -31,10 +31,11 @@ mc::rt::ConfigSchema schema() {
   s.add("task_dir", std::string("tasks"), "directory of the FROM_SCENE tasks SCENE.yaml, relative to this file");
   s.add("terrain", std::string("scene"),
         "scene: SCENE's shapes are the terrain; map: SURFACE_MAP's surfaces, a patch under each sole and "
-        "map.affordances of SCENE (nothing else of SCENE)");
+        "SCENE's graspable shapes and map.affordances (nothing else of SCENE)");
   s.add("map.friction", 0.7, "friction assumed of perceived surfaces", 0.0, 10.0);
   s.add("map.floor_thickness", 0.1, "[m] the surfaces' solids reach this far below the lowest one", 0.001, 10.0);
-  s.add("map.affordances", std::vector<std::string>{"handrail"}, "SCENE shapes kept in map mode when present");
+  s.add("map.affordances", std::vector<std::string>{},
+        "SCENE shapes kept in map mode when present, besides the graspable ones");
   s.add("queue", int64_t{4}, "requests waiting at most; more are refused", 1.0, 1000.0);
   s.add("start_lead", 0.1,
         "[s] of state time between a plan's publication and its start (whole_body_plan_t.start_utime): room for its "
@@ -52,6 +53,10 @@ mc::rt::ConfigSchema schema() {
   s.add("feet.min_normal_force", 10.0, "[N] f_z^min of eq. (6)", 0.0);
   s.add("feet.surface_tolerance", 0.005, "[m] a sole this close to a shape stands on it", 0.0);
   s.add("hands.grasp_tolerance", 0.05, "[m] a hand contact this close to a shape holds it", 0.0);
+  s.add("hands.left_frame", std::string("l_grasp"), "grasp frame of the left hand");
+  s.add("hands.right_frame", std::string("r_grasp"), "grasp frame of the right hand");
+  s.add("hands.spacing", 0.2,
+        "[m] between hand candidates along a graspable cylinder, for requests and tasks that give none", 0.05, 10.0);
   s.add("hands.reach", 0.85, "[m] horizontal reach from the feet to a usable hand candidate", 0.0);
   s.add("hands.use", true, "use hand candidates where they help");
   s.add("stance.singular_joints", std::vector<std::string>{"l_knee", "r_knee"}, "joints kept off their zero");
@@ -83,6 +88,11 @@ mc::rt::ConfigSchema schema() {
         "load; 0: a time budget instead (path.time_limit)",
         0.0, 1e8);
   s.add("retries", int64_t{4}, "new IK seeds per failed transition", 0.0, 100.0);
+  s.add("backtrack_depth", int64_t{2},
+        "a transition failing after its retries has the ones before it planned anew, this far behind the furthest "
+        "reached",
+        0.0, 100.0);
+  s.add("backtracks", int64_t{4}, "transitions planned anew per plan at most; 0: no backtracking", 0.0, 1000.0);
   s.add("timing.com_velocity", 0.1, "[m/s]", 1e-6);
   s.add("timing.com_acceleration", 0.5, "[m/s^2]", 1e-6);
   s.add("timing.hip_velocity", 0.3, "[rad/s]", 1e-6);
@@ -272,7 +282,7 @@ struct Planner {
   }
 
   // Map mode: SURFACE_MAP's surfaces, a patch under each sole (from the state's kinematics) and
-  // the SCENE's affordances.
+  // the SCENE's graspable shapes.
   std::string terrain_now(const mc::convert::RobotState& now, mc::scene_t& out) {
     mc::Data data(*model);
     mc::forward_kinematics(*model, data, now.config);
@@ -394,6 +404,9 @@ int run(Service& svc) {
   p.feet.min_normal_force = cfg.get<double>("feet.min_normal_force");
   p.feet.surface_tolerance = cfg.get<double>("feet.surface_tolerance");
   p.feet.grasp_tolerance = cfg.get<double>("hands.grasp_tolerance");
+  p.feet.left_hand = cfg.get<std::string>("hands.left_frame");
+  p.feet.right_hand = cfg.get<std::string>("hands.right_frame");
+  p.feet.grasp_spacing = cfg.get<double>("hands.spacing");
   p.feet.sequence.hand_reach = cfg.get<double>("hands.reach");
   p.feet.sequence.use_hands = cfg.get<bool>("hands.use");
   mc::SequencePlanOptions& o = p.options;
@@ -412,6 +425,8 @@ int run(Service& svc) {
   o.path.time_limit = cfg.get<double>("path.time_limit");
   o.first_path_nodes = static_cast<int>(cfg.get<int64_t>("path.first_nodes"));
   o.retries = static_cast<int>(cfg.get<int64_t>("retries"));
+  o.backtrack_depth = static_cast<int>(cfg.get<int64_t>("backtrack_depth"));
+  o.backtracks = static_cast<int>(cfg.get<int64_t>("backtracks"));
   o.time_limit = cfg.get<double>("time_limit");
   o.com_velocity = cfg.get<double>("timing.com_velocity");
   o.com_acceleration = cfg.get<double>("timing.com_acceleration");

@@ -76,8 +76,9 @@ void terrain_from_map(const surface_map_t& map, const scene_t& scene, const std:
     patch.size = Vec3(hi.x() - lo.x(), hi.y() - lo.y(), o.sole_patch_thickness);
     out.shapes.push_back(box_shape("under_sole_" + std::to_string(k), patch, o.friction));
   }
-  for (const std::string& name : o.affordances)
-    if (const shape_t* s = convert::find_shape(scene, name)) out.shapes.push_back(*s);
+  for (const shape_t& s : scene.shapes)
+    if (s.graspable || std::find(o.affordances.begin(), o.affordances.end(), s.name) != o.affordances.end())
+      out.shapes.push_back(s);
   out.num_shapes = static_cast<int32_t>(out.shapes.size());
 }
 

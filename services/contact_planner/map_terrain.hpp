@@ -6,7 +6,8 @@
 //    never sees; a perceived surface whose plane passes within snap_height of a sole nearby is
 //    the one the sole stands on, and is moved to the sole's height (the legs measure it better
 //    than the camera does);
-//  - the SCENE's affordances by name (a handrail to grasp, as the paper placed hands by hand).
+//  - the SCENE's graspable shapes (a handrail to grasp, as the paper placed hands by hand), and
+//    those named in `affordances`.
 // No other SCENE shape is used.
 #pragma once
 
@@ -20,9 +21,9 @@
 namespace mc {
 
 struct MapTerrainOptions {
-  double friction = 0.7;                                // assumed of perceived surfaces and under the soles
-  double floor_thickness = 0.1;                         // [m] the solids reach this far below the lowest surface
-  std::vector<std::string> affordances = {"handrail"};  // SCENE shapes kept when present
+  double friction = 0.7;                 // assumed of perceived surfaces and under the soles
+  double floor_thickness = 0.1;          // [m] the solids reach this far below the lowest surface
+  std::vector<std::string> affordances;  // SCENE shapes kept besides the graspable ones
   Eigen::Vector2d sole_min = {-0.1, -0.05}, sole_max = {0.1, 0.05};  // sole rectangle [m]
   double sole_patch_margin = 0.02;                                   // [m] the patch is this much larger on each side
   double sole_patch_thickness = 0.02;                                // [m]

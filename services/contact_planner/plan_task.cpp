@@ -77,10 +77,30 @@ std::string task_hands(const Task& task, const std::string& path, const scene_t&
       c.end_effector = h.end_effector, c.label = "H" + std::to_string(hands.size() + 1);
       c.type = Contact::Type::kBilateral;
       c.pose.p = p;
+      c.target = h.along;
       hands.push_back(c);
     }
   }
   return "";
+}
+
+// Without candidates from the request or the task: every `spacing` along each graspable
+// cylinder of the scene, for the hand on its side of the robot (its heading at the start).
+void graspable_hands(const scene_t& scene, const ContactSet& initial, const FootContactOptions& o,
+                     std::vector<Contact>& hands) {
+  const Vec3 mid = 0.5 * (initial[0].pose.p + initial[1].pose.p);
+  const Vec3 left = initial[0].pose.R.col(1);  // the soles' y axis: to the robot's left
+  for (const shape_t& s : scene.shapes) {
+    if (!s.graspable || s.type != shape_t::CYLINDER) continue;
+    const Pose X = convert::to_pose(s.pose);
+    const Vec3 half = 0.5 * s.size[2] * X.R.col(2);
+    const std::string& hand = (X.p - mid).dot(left) >= 0 ? o.left_hand : o.right_hand;
+    for (Contact c :
+         rail_grasps(X.p - half, X.p + half, hand, o.grasp_spacing, 0.1, static_cast<int>(hands.size()) + 1)) {
+      c.target = s.name;
+      hands.push_back(c);
+    }
+  }
 }
 
 // Surfaces under feet give their friction; contacts in the air or hands off any shape are errors.
@@ -98,6 +118,16 @@ std::string attach_to_scene(ContactSequence& seq, const CollisionChecker& checke
         double mu = 1e9;
         for (int i : near) mu = std::min(mu, scene.shapes[static_cast<size_t>(i)].friction);
         c.friction = o.friction_margin * mu;
+      }
+      // a hand holds the graspable shape it is on (the first, else the first shape it is near):
+      // the controller closes the gripper on it
+      if (!unilateral && c.target.empty()) {
+        c.target = scene.shapes[static_cast<size_t>(near.front())].name;
+        for (int i : near)
+          if (scene.shapes[static_cast<size_t>(i)].graspable) {
+            c.target = scene.shapes[static_cast<size_t>(i)].name;
+            break;
+          }
       }
     }
   return "";
@@ -149,6 +179,7 @@ PlanTask make_plan_task(const Model& model, const CollisionChecker& checker, con
         }
         if (const std::string err = task_hands(task, path, scene, hands); !err.empty()) return out.error = err, out;
       }
+      if (hands.empty()) graspable_hands(scene, initial, options, hands);
     } else {
       Task task;
       const std::string path = task_dir + "/" + scene.name + ".yaml";

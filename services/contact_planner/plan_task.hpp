@@ -2,7 +2,9 @@
 //
 //   FROM_SEQUENCE   the request's sequence as given
 //   FROM_FOOTSTEPS  the feet where the robot stands now, then the request's footsteps, with the
-//                   request's hand candidates used where they help (build_contact_sequence)
+//                   request's hand candidates used where they help (build_contact_sequence);
+//                   without any, the task file's, else candidates along every graspable
+//                   cylinder of the scene for the hand on its side
 //   FROM_SCENE      the same with footsteps and hand candidates of config/tasks/SCENE.yaml
 //
 // Every unilateral contact must lie on a surface of the scene (its friction is that surface's
@@ -26,8 +28,10 @@ struct FootContactOptions {
   double friction_margin = 0.875;  // the planner assumes this fraction of the surface's friction
   double torsional_friction = 0.02;
   double min_normal_force = 10;
-  double surface_tolerance = 0.005;  // [m] a sole this close to a shape stands on it
-  double grasp_tolerance = 0.05;     // [m] a hand contact this close to a shape holds it
+  double surface_tolerance = 0.005;                           // [m] a sole this close to a shape stands on it
+  double grasp_tolerance = 0.05;                              // [m] a hand contact this close to a shape holds it
+  std::string left_hand = "l_grasp", right_hand = "r_grasp";  // grasp frames
+  double grasp_spacing = 0.2;  // [m] between the candidates on a graspable shape without a task's
   SequenceOptions sequence;
 };
 

@@ -77,7 +77,7 @@ mc::rt::ConfigSchema schema() {
   s.add("foot.min_normal_force", 10.0, "[N] f_z^min of eq. (6) of the feet when balancing without a plan", 0.0);
   s.add("foot.rect_min", std::vector<double>{-0.09, -0.045}, "[m] CoP bounds in the sole frame, eq. (9)");
   s.add("foot.rect_max", std::vector<double>{0.09, 0.045}, "[m]");
-  s.add("grasp_target", std::string("handrail"), "scene shape the hands grasp");
+  s.add("grasp_target", std::string("handrail"), "scene shape the hands grasp when a plan's contact names none");
   s.add("max_state_age", 0.005, "[s] older state (by its utime against the previous one) -> DAMPING", 1e-4);
   s.add("max_outage", 0.1, "[s] a longer gap in the state also drops the plan and re-takes the stance", 1e-4);
   s.add("plan_pause", 0.3,
@@ -238,7 +238,8 @@ struct Controller {
       mc::sim_command_t c{};
       c.utime = m.utime;
       c.command = e.grasp ? mc::sim_command_t::GRASP : mc::sim_command_t::RELEASE;
-      c.link = e.end_effector, c.target = grasp_target;
+      // the shape the plan holds; the configured one for plans that do not name it
+      c.link = e.end_effector, c.target = e.target.empty() ? grasp_target : e.target;
       c.base_pose.orientation[0] = 1;
       svc.publish(mc::channels::SIM_COMMAND, c);
     }

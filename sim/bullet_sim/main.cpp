@@ -214,6 +214,7 @@ struct Sim {
       out.pose.orientation[0] = q.w(), out.pose.orientation[1] = q.x(), out.pose.orientation[2] = q.y(),
       out.pose.orientation[3] = q.z();
       out.friction = s.friction;
+      out.graspable = s.graspable;
       m.shapes.push_back(out);
     }
     m.num_shapes = static_cast<int32_t>(m.shapes.size());

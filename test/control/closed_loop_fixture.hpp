@@ -120,7 +120,7 @@ struct ClosedLoop {
     for (int i = 0; i < ticks; ++i) {
       const PlanReference::Sample& s = follower.tick(0.001, events);
       for (const auto& e : events) {
-        const std::string err = e.grasp ? sim.grasp(e.end_effector, "handrail") : sim.release(e.end_effector);
+        const std::string err = e.grasp ? sim.grasp(e.end_effector, e.target) : sim.release(e.end_effector);
         if (!err.empty() && r.failure.empty()) r.failure = (e.grasp ? "grasp " : "release ") + e.label + ": " + err;
       }
       reference = s.reference;

@@ -26,7 +26,7 @@ struct SupervisedLoop {
     seen = loop.sim.state();
     const ControlTick& t = supervisor.tick(seen.time, seen.config, seen.nu);
     if (supervisor.take_change()) changes.push_back(supervisor.message());
-    for (const auto& e : t.events) loop.sim.grasp(e.end_effector, "handrail");
+    for (const auto& e : t.events) loop.sim.grasp(e.end_effector, e.target);
     loop.sim.set_joint_torques(t.tau);
     loop.sim.step();
     return t;

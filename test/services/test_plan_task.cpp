@@ -44,6 +44,7 @@ scene_t scene() {
   rail.R = Eigen::AngleAxisd(M_PI / 2, Vec3::UnitX()).toRotationMatrix();  // its axis along -y
   rail.p = Vec3(0.5, 0.4, 1.0);
   s.shapes.push_back(shape("rail", shape_t::CYLINDER, rail, Vec3(0.02, 0.02, 1.0)));
+  s.shapes.back().graspable = true;
   s.num_shapes = static_cast<int32_t>(s.shapes.size());
   return s;
 }
@@ -106,6 +107,14 @@ TEST(PlanTask, HandCandidatesLieOnARailAcrossWorldX) {
   // s: from the rail's centre along its axis (-y)
   std::vector<Vec3> p = hand_points(task_of("{end_effector: l_grasp, along: rail, s: [-0.3, 0.3]}"));
   ASSERT_FALSE(p.empty());
+  int targets = 0;
+  for (const ContactSet& set : task_of("{end_effector: l_grasp, along: rail, s: [0.3]}").sequence)
+    for (const Contact& c : set)
+      if (c.type == Contact::Type::kBilateral) {
+        EXPECT_EQ(c.target, "rail");
+        ++targets;
+      }
+  EXPECT_GT(targets, 0);
   for (const Vec3& h : p) {
     EXPECT_NEAR(h.x(), 0.5, 1e-9);
     EXPECT_NEAR(h.z(), 1.0, 1e-9);
@@ -124,6 +133,49 @@ TEST(PlanTask, HandCandidatesLieOnARailAcrossWorldX) {
             std::string::npos);
   EXPECT_NE(task_of("{end_effector: l_grasp, along: rail, s: [0.6]}").error.find("beyond its ends"), std::string::npos);
   EXPECT_NE(task_of("{end_effector: l_grasp, along: ramp, s: [0]}").error.find("not a cylinder"), std::string::npos);
+}
+
+// A FROM_FOOTSTEPS request without hand candidates, on a scene without a task file: candidates
+// along its graspable cylinder for the hand on the rail's side, naming the rail as their target.
+TEST(PlanTask, WithoutCandidatesTheHandOnItsSideHoldsTheGraspableRail) {
+  const Model& m = toro();
+  const std::string dir = std::filesystem::temp_directory_path() / "mc_test_plan_task_none";
+  std::filesystem::create_directories(dir);
+  contact_plan_request_t request{};
+  request.mode = contact_plan_request_t::FROM_FOOTSTEPS;
+  footstep_t step{};
+  step.foot = footstep_t::LEFT;
+  step.sole_pose = convert::to_msg(Pose{Mat3::Identity(), Vec3(0.3, 0.095, 0)});
+  request.footsteps = {step};
+  request.num_footsteps = 1;
+  FootContactOptions o;
+  o.sequence.hand_reach = 2.0;
+  for (const double rail_y : {0.4, -0.4}) {
+    scene_t s = scene();
+    s.shapes[2].pose.position[1] = rail_y;
+    const CollisionChecker checker(m, convert::to_obstacles(s), Configuration::neutral(m));
+    const PlanTask t = make_plan_task(m, checker, s, standing(m), request, dir, o);
+    ASSERT_EQ(t.error, "");
+    int hands = 0;
+    for (const ContactSet& set : t.sequence)
+      for (const Contact& c : set)
+        if (c.type == Contact::Type::kBilateral) {
+          ++hands;
+          EXPECT_EQ(c.end_effector, rail_y > 0 ? "l_grasp" : "r_grasp");
+          EXPECT_EQ(c.target, "rail");
+          EXPECT_NEAR(c.pose.p.x(), 0.5, 1e-9);
+          EXPECT_LE(std::fabs(c.pose.p.y() - rail_y), 0.4 + 1e-9);
+        }
+    EXPECT_GT(hands, 0) << "rail at y " << rail_y;
+  }
+  // not graspable: no candidates
+  scene_t s = scene();
+  s.shapes[2].graspable = false;
+  const CollisionChecker checker(m, convert::to_obstacles(s), Configuration::neutral(m));
+  const PlanTask t = make_plan_task(m, checker, s, standing(m), request, dir, o);
+  ASSERT_EQ(t.error, "");
+  for (const ContactSet& set : t.sequence)
+    for (const Contact& c : set) EXPECT_EQ(c.type, Contact::Type::kUnilateral);
 }
 
 }  // namespace

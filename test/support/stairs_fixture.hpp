@@ -28,6 +28,7 @@ inline Contact foot_contact(const std::string& ee, const std::string& label, con
 inline Contact rail_contact(const std::string& label, double x) {
   Contact c;
   c.end_effector = "l_grasp", c.label = label, c.type = Contact::Type::kBilateral;
+  c.target = "handrail";          // the scenes' graspable rail, which the gripper closes on
   c.pose.p = Vec3(x, 0.75, 1.2);  // the rail: 0.75 m to the left, 1.2 m high
   return c;
 }

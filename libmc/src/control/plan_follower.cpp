@@ -38,15 +38,16 @@ const PlanReference::Sample& PlanFollower::tick(double dt, std::vector<GraspEven
   for (const auto& b : s.reference.balancing)
     if (b.contact.type == Contact::Type::kBilateral) {
       now_.push_back(&b.contact.label);
-      if (!held(grasped_, b.contact.label)) events.push_back({true, b.contact.end_effector, b.contact.label});
+      if (!held(grasped_, b.contact.label))
+        events.push_back({true, b.contact.end_effector, b.contact.label, b.contact.target});
     }
   for (const std::string* label : grasped_)
     if (!held(now_, *label)) {
-      std::string ee;
+      std::string ee, target;
       for (const auto& set : reference_.plan().sequence)
         for (const auto& c : set)
-          if (c.label == *label) ee = c.end_effector;
-      events.push_back({false, ee, *label});
+          if (c.label == *label) ee = c.end_effector, target = c.target;
+      events.push_back({false, ee, *label, target});
     }
   // the labels point into the reference's contacts of each set, which live as long as it does
   grasped_.swap(now_);

@@ -103,10 +103,13 @@ TerrainProblem terrain_problem(const Model& model, const TerrainCase& t, const s
     out.footsteps.push_back(sole_contact(left ? o.left_sole : o.right_sole,
                                          (left ? "L" : "R") + std::to_string(++count[left ? 0 : 1]), f.sole, o));
   }
-  for (const TerrainRail& r : t.rails) {
-    const std::vector<Contact> h = rail_grasps(r.a, r.b, r.side == "left" ? o.left_hand : o.right_hand, o.grasp_spacing,
-                                               o.grasp_end_margin, static_cast<int>(out.hands.size()) + 1);
-    out.hands.insert(out.hands.end(), h.begin(), h.end());
+  for (size_t k = 0; k < t.rails.size(); ++k) {
+    const TerrainRail& r = t.rails[k];
+    for (Contact c : rail_grasps(r.a, r.b, r.side == "left" ? o.left_hand : o.right_hand, o.grasp_spacing,
+                                 o.grasp_end_margin, static_cast<int>(out.hands.size()) + 1)) {
+      c.target = out.obstacles[t.surfaces.size() + k].name;
+      out.hands.push_back(c);
+    }
   }
   out.sequence = build_contact_sequence(out.initial, out.footsteps, out.hands, o.sequence);
   // It ends on the feet alone, as a plan of contact_planner from footsteps does.

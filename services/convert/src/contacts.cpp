@@ -15,6 +15,7 @@ Contact to_contact(const contact_t& m) {
   c.min_normal_force = m.min_normal_force;
   c.rect_min = Eigen::Vector2d(m.rect_min[0], m.rect_min[1]);
   c.rect_max = Eigen::Vector2d(m.rect_max[0], m.rect_max[1]);
+  c.target = m.target;
   return c;
 }
 
@@ -28,6 +29,7 @@ contact_t to_msg(const Contact& c) {
   m.torsional_friction = c.torsional_friction;
   m.min_normal_force = c.min_normal_force;
   for (int k = 0; k < 2; ++k) m.rect_min[k] = c.rect_min[k], m.rect_max[k] = c.rect_max[k];
+  m.target = c.target;
   return m;
 }
 

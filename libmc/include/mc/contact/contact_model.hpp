@@ -27,6 +27,7 @@ struct Contact {
   std::string label;         // e.g. L1, R2, H1
   Pose pose;                 // desired contact frame T_i in the world
   Type type = Type::kUnilateral;
+  std::string target;  // bilateral: the obstacle the hand holds ("" unknown), for its gripper
 
   double friction = 0.5;                     // mu, eq. (7)
   double torsional_friction = 0.01;          // mu~ [m], eq. (8)

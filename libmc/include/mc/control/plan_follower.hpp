@@ -13,6 +13,7 @@ namespace mc {
 struct GraspEvent {
   bool grasp = true;  // false: release
   std::string end_effector, label;
+  std::string target;  // the obstacle the contact holds, as planned ("" unknown)
 };
 
 // The plan with a first segment of `blend_time` seconds from the robot's current configuration
