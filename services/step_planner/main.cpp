@@ -34,6 +34,12 @@ mc::rt::ConfigSchema schema() {
         "[m] the footprint grown by this stays out from under other surfaces (a toe short of the next riser): at least "
         "the clearance contact_planner's stances keep from what a sole does not stand on (1 cm), and some",
         0.0, 0.2);
+  s.add("foot.shin_clearance", 0.04,
+        "[m] before a riser taller than foot.shin_height, the toe keeps this much more room: the shank of a bent knee "
+        "leans over it",
+        0.0, 0.5);
+  s.add("foot.shin_height", 0.09, "[m] the shank's lowest point above the sole (TORO: ankle 0.08 m, capsule end)", 0.0,
+        1.0);
   s.add("w0", 1.0, "eq. (2): distance to the goal [1/m]", 0.0);
   s.add("w1", 0.3, "eq. (2): heading to the goal [1/rad]", 0.0);
   s.add("w2", 0.5, "eq. (3): height changes [1/m]", 0.0);
@@ -89,6 +95,8 @@ int main(int argc, char** argv) {
         p.w0 = c.get<double>("w0"), p.w1 = c.get<double>("w1"), p.w2 = c.get<double>("w2");
         p.max_tilt = c.get<double>("max_tilt");
         const double clearance = c.get<double>("foot.clearance");
+        const double shin_clearance = c.get<double>("foot.shin_clearance"),
+                     shin_height = c.get<double>("foot.shin_height");
         p.max_expansions = static_cast<int>(c.get<int64_t>("max_expansions"));
         p.time_limit = c.get<double>("time_limit");
         const mc::FootstepSearch search(capability.steps(), p);
@@ -123,11 +131,13 @@ int main(int argc, char** argv) {
                                              for (const mc::MapSurface& ms : mc::convert::from_msg(m))
                                                s.push_back({ms.id, ms.centroid, ms.normal, ms.boundary});
                                              index = mc::SupportIndex(s, p.max_tilt, 0.1, 1.0, clearance);
+                                             index.set_shin_clearance(shin_clearance, shin_height);
                                              surfaces_utime = m.utime;
                                            });
         else
           svc.subscribe<mc::scene_t>(mc::channels::SCENE, [&](const mc::scene_t& m, const mc::rt::Received&) {
             index = mc::SupportIndex(scene_tops(m), p.max_tilt, 0.1, 1.0, clearance);
+            index.set_shin_clearance(shin_clearance, shin_height);
             surfaces_utime = m.utime;
           });
         svc.subscribe<mc::footstep_request_t>(

@@ -120,6 +120,31 @@ TEST(SupportIndex, AToeStaysShortOfTheRiserByTheClearance) {
   EXPECT_TRUE(index.has_support(0.25 - side - clearance - 0.005, 0.0, kPi / 2, -0.1, 0.1, foot, p));
 }
 
+// With a shin clearance, a riser taller than `above` keeps that much more room beyond the toe; a
+// lower one (a step shorter than the shank's lowest point) keeps the toe clearance alone.
+TEST(SupportIndex, ATallRiserKeepsTheShinClearanceBeyondTheToe) {
+  const StepSurface ground = polygon(1, {{-1, -1, 0}, {2, -1, 0}, {2, 1, 0}, {-1, 1, 0}});
+  const double clearance = 0.005, shin = 0.05;
+  Footprint foot;
+  foot.length = 0.18, foot.width = 0.09, foot.margin = 0.01;
+  const double toe = 0.5 * foot.length + foot.margin;
+  for (const double rise : {0.15, 0.05}) {
+    const StepSurface tread =
+        polygon(2, {{0.25, -0.5, rise}, {0.53, -0.5, rise}, {0.53, 0.5, rise}, {0.25, 0.5, rise}});
+    SupportIndex index({ground, tread}, 0.3, 0.1, 1.0, clearance);
+    index.set_shin_clearance(shin, 0.09);
+    Placement p;
+    const bool tall = rise > 0.09;
+    // within the shin clearance: refused before a tall riser only
+    EXPECT_EQ(index.has_support(0.25 - toe - clearance - shin + 0.005, 0.0, 0.0, -0.1, 0.1, foot, p), !tall)
+        << "rise " << rise;
+    EXPECT_TRUE(index.has_support(0.25 - toe - clearance - shin - 0.005, 0.0, 0.0, -0.1, 0.1, foot, p))
+        << "rise " << rise;
+    // the toe clearance holds for both
+    EXPECT_FALSE(index.has_support(0.25 - toe - clearance + 0.003, 0.0, 0.0, -0.1, 0.1, foot, p)) << "rise " << rise;
+  }
+}
+
 // A perceived tread whose boundary has corner points 2 cm before its riser (depth noise at the
 // stair's sides): contact_planner's solid of it (support_solid.hpp, the smallest rectangle
 // around the boundary) has its riser face there across the whole width, so a toe must keep the

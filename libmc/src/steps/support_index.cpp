@@ -256,14 +256,14 @@ bool SupportIndex::has_support(double x, double y, double cos_yaw, double sin_ya
   // Not under another surface: a solid's top within `headroom` above the sole's centre or any
   // corner of its footprint grown by the clearance (the ground under a step of the scene, which
   // perception never sees; a toe under a tread's nose or against its riser).
-  auto under_another = [&](double px, double py) {
+  auto under_another = [&](double px, double py, double above = 1e-3) {
     const int ci = static_cast<int>(std::floor((px - gx0_) / cell_)),
               cj = static_cast<int>(std::floor((py - gy0_) / cell_));
     if (ci < 0 || cj < 0 || ci >= nx_ || cj >= ny_) return false;
     for (int s : grid_[static_cast<size_t>(cj) * nx_ + ci]) {
       if (s == best) continue;
       const double z = height(s, px, py);
-      if (z > best_z + 1e-3 && z <= best_z + headroom_ && (inside(s, px, py) || in_solid(surfaces_[s], px, py)))
+      if (z > best_z + above && z <= best_z + headroom_ && (inside(s, px, py) || in_solid(surfaces_[s], px, py)))
         return true;
     }
     return false;
@@ -274,6 +274,11 @@ bool SupportIndex::has_support(double x, double y, double cos_yaw, double sin_ya
     const Vec3 corner = ((c & 1) ? ca : -ca) * best_R.col(0) + ((c & 2) ? cb : -cb) * best_R.col(1);
     if (under_another(x + corner.x(), y + corner.y())) return false;
   }
+  if (shin_clearance_ > 0)  // the front edge's corners and middle, shin_clearance beyond the toe
+    for (const double side : {-b, 0.0, b}) {
+      const Vec3 p = (a + clearance_ + shin_clearance_) * best_R.col(0) + side * best_R.col(1);
+      if (under_another(x + p.x(), y + p.y(), shin_above_)) return false;
+    }
   out.sole.R = best_R;
   out.sole.p = Vec3(x, y, best_z);
   out.surface = best;

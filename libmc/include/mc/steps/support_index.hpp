@@ -44,6 +44,11 @@ class SupportIndex {
   SupportIndex(const std::vector<StepSurface>& surfaces, double max_tilt, double cell = 0.1, double headroom = 1.0,
                double clearance = 0.005);
 
+  // The shin's clearance: a surface higher than `above` over the sole (a riser taller than the
+  // ankle) keeps `clearance` beyond the toe as well, where the shank of a bent knee leans over
+  // it (a standing leg's shank went 1-2.4 cm into the next riser of 0.17 m stairs); 0: none.
+  void set_shin_clearance(double clearance, double above) { shin_clearance_ = clearance, shin_above_ = above; }
+
   bool empty() const { return surfaces_.empty(); }
   size_t size() const { return surfaces_.size(); }
   const std::vector<std::string>& ignored() const { return ignored_; }  // why each surface was left out
@@ -90,6 +95,7 @@ class SupportIndex {
   std::vector<Surface> surfaces_;
   std::vector<std::string> ignored_;
   double cell_ = 0.1, headroom_ = 1.0, clearance_ = 0.005, gx0_ = 0, gy0_ = 0;
+  double shin_clearance_ = 0, shin_above_ = 0;
   int nx_ = 0, ny_ = 0;
   std::vector<std::vector<int>> grid_;  // surfaces whose box meets the cell
 };
