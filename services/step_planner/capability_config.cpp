@@ -17,6 +17,8 @@ rt::ConfigSchema schema() {
   s.add("sole.friction", 0.7, "Coulomb friction of a sole", 0.0, 10.0);
   s.add("sole.torsional_friction", 0.02, "[m] torsional friction", 0.0, 1.0);
   s.add("sole.min_normal_force", 10.0, "[N]", 0.0, 1e4);
+  s.add("single_support_torque_scale", 1.0,
+        "share of each joint's torque limit a stance on one sole may use (contact_planner's)", 0.01, 1.0);
   s.add("sole.rect_min", std::vector<double>{}, "[m] CoP rectangle corner (x, y) in the sole frame", -1.0, 1.0);
   s.add("sole.rect_max", std::vector<double>{}, "[m] the other corner", -1.0, 1.0);
   s.add("grid.resolution", 0.025, "[m] in x, y and z", 0.001, 1.0);
@@ -49,6 +51,7 @@ CapabilityConfig load_capability_config(const std::string& file) {
   o.sole_contact.friction = c.get<double>("sole.friction");
   o.sole_contact.torsional_friction = c.get<double>("sole.torsional_friction");
   o.sole_contact.min_normal_force = c.get<double>("sole.min_normal_force");
+  o.stance.force.single_contact_torque_scale = c.get<double>("single_support_torque_scale");
   const auto lo = pair("sole.rect_min"), hi = pair("sole.rect_max");
   if (!(lo[0] < hi[0] && lo[1] < hi[1])) throw rt::ConfigError(file + ": sole.rect_min must be below sole.rect_max");
   o.sole_contact.rect_min = {lo[0], lo[1]};

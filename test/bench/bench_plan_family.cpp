@@ -57,7 +57,7 @@ int main(int argc, char** argv) {
     const mc::Model model = mc::load_urdf_file(urdf);
     const mc::CapabilityConfig cfg = mc::load_capability_config(argv[2]);
     const mc::CapabilityMap map = mc::testing::load_or_build_capability_map(model, urdf, cfg, argv[3]);
-    const mc::FootstepSearchParams params = mc::testing::search_params(cfg);
+    const mc::FootstepSearchParams params = mc::testing::search_params();
     const mc::FootstepSearch search(map.steps(), params);
     const mc::TerrainRanges ranges = mc::planner_terrain_ranges();
     const mc::ComConfiguration standing = mc::testing::crouched_start(model);
@@ -83,7 +83,7 @@ int main(int argc, char** argv) {
         goal.stance = t.goal;
         goal.time_limit = 5.0;
         const mc::FootstepPlan steps =
-            search.plan(mc::SupportIndex(t.surfaces, params.max_tilt), t.start_left, t.start_right, goal);
+            search.plan(mc::testing::support_index(t.surfaces, params), t.start_left, t.start_right, goal);
         const std::string what = family + " seed " + std::to_string(seed) + " (" + t.description + ")";
         if (steps.status != mc::FootstepStatus::kOk) {
           times.push_back(seconds_since(t0));

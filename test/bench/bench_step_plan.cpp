@@ -53,7 +53,7 @@ int main(int argc, char** argv) {
                 map.reachable.size(), static_cast<long long>(map.validated), map.build_seconds, map.threads);
     std::printf("BENCH capability_map_build %.1f s\n", map.build_seconds);
 
-    const mc::FootstepSearchParams p = mc::testing::search_params(cfg);
+    const mc::FootstepSearchParams p = mc::testing::search_params();
     const mc::FootstepSearch search(map.steps(), p);
     std::printf("step set: %zu candidates in %zu columns, reach %.3f m\n", search.steps().candidates(),
                 search.steps().columns(mc::Foot::kLeft).size(), search.steps().reach());
@@ -88,7 +88,7 @@ int main(int argc, char** argv) {
         const mc::Vec3 mid = 0.5 * (t.start_left.p + t.start_right.p);
         trivial |= (t.goal.p - mid).norm() < 1.0;  // a start at its goal measures nothing
         const mc::FootstepPlan plan =
-            search.plan(mc::SupportIndex(t.surfaces, p.max_tilt), t.start_left, t.start_right, goal_of(t, 1.0));
+            search.plan(mc::testing::support_index(t.surfaces, p), t.start_left, t.start_right, goal_of(t, 1.0));
         if (seed <= 15) ms.push_back(plan.planning_time * 1e3);
         if (plan.status == mc::FootstepStatus::kOk) {
           ++ok;
@@ -127,7 +127,7 @@ int main(int argc, char** argv) {
     int64_t checks = 0;
     for (uint64_t seed = 1; seed <= 6; ++seed) {
       const mc::TerrainCase t = mc::make_terrain("stairs", seed);
-      const mc::SupportIndex index(t.surfaces, p.max_tilt);
+      const mc::SupportIndex index = mc::testing::support_index(t.surfaces, p);
       const mc::FootstepPlan a = search.plan(index, t.start_left, t.start_right, goal_of(t, 1.0));
       const mc::FootstepPlan b = online.plan(index, t.start_left, t.start_right, goal_of(t, 60.0), ik);
       ours_s += a.planning_time, theirs_s += b.planning_time;

@@ -32,14 +32,19 @@ inline CapabilityMap load_or_build_capability_map(const Model& model, const std:
   return map;
 }
 
-// The step planner's search parameters (config/services/step_planner.yaml's), the sole from
-// capability.yaml.
-inline FootstepSearchParams search_params(const CapabilityConfig& cfg) {
+// The step planner's search parameters and support clearance, as config/services/step_planner.yaml
+// sets them (foot, margin, foot.clearance).
+inline FootstepSearchParams search_params() {
   FootstepSearchParams p;
-  p.foot.length = cfg.options.sole_contact.rect_max.x() - cfg.options.sole_contact.rect_min.x();
-  p.foot.width = cfg.options.sole_contact.rect_max.y() - cfg.options.sole_contact.rect_min.y();
-  p.foot.margin = 0.01;
+  p.foot.length = 0.18, p.foot.width = 0.09, p.foot.margin = 0.01;
   return p;
+}
+// The support index the step planner makes of `surfaces` with step_planner.yaml's foot.clearance
+// and shin clearance.
+inline SupportIndex support_index(const std::vector<StepSurface>& surfaces, const FootstepSearchParams& p) {
+  SupportIndex index(surfaces, p.max_tilt, 0.1, 1.0, 0.015);
+  index.set_shin_clearance(0.04, 0.09);
+  return index;
 }
 
 }  // namespace mc::testing

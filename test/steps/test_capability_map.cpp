@@ -36,7 +36,7 @@ TEST(CapabilityMap, AStepIsReachableAndAnImpossibleOneSaysWhy) {
   std::printf("one candidate validated in %.1f ms\n", ms);
   const CandidateVerdict far = v.validate({1.6, 0.2, 0.0, 0.0});  // a 1.6 m stride: beyond two legs' length
   EXPECT_FALSE(far.reachable);
-  EXPECT_NE(far.reason.find("double support"), std::string::npos) << far.reason;
+  EXPECT_NE(far.reason.find("the CoM over the stance foot"), std::string::npos) << far.reason;
   const CandidateVerdict high = v.validate({0.1, 0.2, 0.6, 0.0});  // a 0.6 m step up
   EXPECT_FALSE(high.reachable) << "a 0.6 m step up";
   const CandidateVerdict crossed = v.validate({0.0, 0.02, 0.0, 0.0});  // the soles inside each other

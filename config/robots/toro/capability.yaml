@@ -4,12 +4,20 @@ stance_sole: r_sole                # frames of toro.urdf; the map holds LEFT swi
 swing_sole: l_sole
 singular_joints: [l_knee, r_knee]  # joints whose zero is singular (kept bent, Sec. V-A)
 max_restarts: 1                    # of the stance IK from a standing start (none from a warm start)
-sole:                              # the contact of a sole, as whole_body_ctrl sees it
-  friction: 0.7
-  torsional_friction: 0.02
+# A sole's contact as contact_planner plans its stances (config/services/contact_planner.yaml),
+# so that a step of the map is one the planner can take: the 0.2 x 0.1 m sole inside
+# stance.cop_margin (0.05, 0.025), friction 0.7 (perceived surfaces) x feet.friction_margin
+# 0.875 x stance.friction_scale 0.85, torsion 0.02 x stance.torsion_scale 0.25, and on one sole
+# the joints within stance.single_support_torque_scale of their limits. A map validated with
+# the controller's full sole admitted touchdowns the planner then refused ("joint limits
+# violated", "not quasi-statically stable" on the stepping stones).
+sole:
+  friction: 0.52
+  torsional_friction: 0.005
   min_normal_force: 10.0           # [N]
-  rect_min: [-0.09, -0.045]        # [m] CoP rectangle in the sole frame (the 0.18 x 0.09 m contact)
-  rect_max: [0.09, 0.045]
+  rect_min: [-0.05, -0.025]        # [m] CoP rectangle in the sole frame
+  rect_max: [0.05, 0.025]
+single_support_torque_scale: 0.8
 grid:                              # the swing sole relative to the stance sole
   resolution: 0.025                # [m] in x, y and z
   x: [-0.2, 0.45]

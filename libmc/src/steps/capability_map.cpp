@@ -55,7 +55,9 @@ std::string CapabilityOptions::key(const std::string& model_hash, const Capabili
     << sole_contact.rect_max.transpose() << "|" << stance.collision_distance << " " << stance.joint_limit_margin << " "
     << stance.singularity_margin << " " << stance.position_tolerance << " " << stance.stability_tolerance << " "
     << stance.max_iterations << " " << stance.max_restarts << " " << stance.seed;
-  s << "|lines-along-x-warm-1";  // how the build searches (CapabilityValidator::validate, build_capability_map)
+  s << "|" << stance.force.single_contact_torque_scale;
+  s << "|touchdown-lines-along-x-warm-1";  // how the build searches (CapabilityValidator::validate,
+                                           // build_capability_map)
   for (const auto& j : stance.singular_joints) s << " " << j;
   for (auto l : stance.levels) s << " " << static_cast<int>(l);
   uint64_t h = 1469598103934665603ull;
@@ -121,25 +123,28 @@ CandidateVerdict CapabilityValidator::validate(const StepCandidate& c, const Can
   // Start between the soles, turned half way (or at the neighbour's stance).
   ComConfiguration y0 = m.initial;
   y0.com += Vec3(0.5 * c.dx, 0.5 * c.dy, 0.5 * c.dz);
-  const std::vector<Contact> both = {stance, swing}, new_foot = {swing};
+  const std::vector<Contact> both = {stance, swing}, old_foot = {stance}, new_foot = {swing};
   CandidateVerdict v;
-  const StanceResult double_support = solver.solve(both, neighbour ? neighbour->double_support : y0);
-  v.iterations = double_support.iterations;
-  if (!double_support.ok()) {
-    v.reason = "double support: " + double_support.message;
+  // The two stances a quasi-static step goes through (the contact planner's [R] -> [L',R] and
+  // [L',R] -> [L']): the swing sole on its placement with the stance foot alone holding the
+  // robot (touchdown), then the stance foot's sole still placed with the new one holding it.
+  const StanceResult touchdown = solver.solve(both, neighbour ? neighbour->over_stance_foot : y0, nullptr, &old_foot);
+  v.iterations = touchdown.iterations;
+  if (!touchdown.ok()) {
+    v.reason = "the CoM over the stance foot: " + touchdown.message;
     return v;
   }
-  // From the double-support stance (or the neighbour's over its new foot), not attracted to it:
-  // the CoM has to leave it.
+  // From the touchdown stance (or the neighbour's over its new foot), not attracted to it: the
+  // CoM has to leave it.
   const StanceResult onto_new_foot =
-      solver.solve(both, neighbour ? neighbour->over_new_foot : double_support.y, nullptr, &new_foot);
+      solver.solve(both, neighbour ? neighbour->over_new_foot : touchdown.y, nullptr, &new_foot);
   v.iterations += onto_new_foot.iterations;
   if (!onto_new_foot.ok()) {
     v.reason = "the CoM over the new foot: " + onto_new_foot.message;
     return v;
   }
   v.reachable = true;
-  v.double_support = double_support.y;
+  v.over_stance_foot = touchdown.y;
   v.over_new_foot = onto_new_foot.y;
   return v;
 }

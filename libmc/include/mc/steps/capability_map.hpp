@@ -45,9 +45,9 @@ struct CapabilityOptions {
 struct CandidateVerdict {
   bool reachable = false;
   std::string reason;  // which stance failed and why, when not reachable
-  // When reachable: the double-support stance and the one with the CoM over the new foot, the
-  // warm start of a neighbouring candidate.
-  ComConfiguration double_support, over_new_foot;
+  // When reachable: the stance with the CoM over the stance foot (the swing sole placed) and the
+  // one with it over the new foot, the warm start of a neighbouring candidate.
+  ComConfiguration over_stance_foot, over_new_foot;
   int iterations = 0;  // of the stance IK, over both stances and every restart
 };
 
