@@ -166,6 +166,7 @@ gtest_discover_tests(test_task_file DISCOVERY_MODE PRE_TEST)
 add_executable(test_plan_task services/test_plan_task.cpp)
 target_link_libraries(test_plan_task PRIVATE mc_contact_planner_task mc_model GTest::gtest_main)
 target_compile_definitions(test_plan_task PRIVATE MC_CONFIG_DIR="${MC_CONFIG_DIR}")
+target_include_directories(test_plan_task PRIVATE support)
 gtest_discover_tests(test_plan_task DISCOVERY_MODE PRE_TEST)
 
 # Control: the balancing controller around the simulation, in one process.

@@ -21,6 +21,7 @@
 #include <string>
 #include <vector>
 
+#include "bench_stats.hpp"
 #include "capability_map_file.hpp"
 #include "mc/families/terrain_problem.hpp"
 #include "mc/model/urdf_loader.hpp"
@@ -29,12 +30,7 @@
 
 namespace {
 
-double median(std::vector<double> v) {
-  if (v.empty()) return 0;
-  std::sort(v.begin(), v.end());
-  const size_t n = v.size();
-  return n % 2 ? v[n / 2] : 0.5 * (v[n / 2 - 1] + v[n / 2]);
-}
+using mc::testing::median;
 
 int env_int(const char* name, int fallback) {
   const char* v = std::getenv(name);

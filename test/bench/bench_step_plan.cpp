@@ -16,6 +16,7 @@
 #include <string>
 #include <vector>
 
+#include "bench_stats.hpp"
 #include "capability_map_file.hpp"
 #include "mc/model/urdf_loader.hpp"
 #include "mc/steps/footstep_search.hpp"
@@ -23,12 +24,7 @@
 
 namespace {
 
-double median(std::vector<double> v) {
-  if (v.empty()) return 0;
-  std::sort(v.begin(), v.end());
-  const size_t n = v.size();
-  return n % 2 ? v[n / 2] : 0.5 * (v[n / 2 - 1] + v[n / 2]);
-}
+using mc::testing::median;
 
 mc::FootstepGoal goal_of(const mc::TerrainCase& t, double time_limit) {
   mc::FootstepGoal g;

@@ -7,6 +7,7 @@
 #include <filesystem>
 #include <fstream>
 
+#include "crouched_start.hpp"
 #include "mc/convert/geometry.hpp"
 #include "mc/convert/scene.hpp"
 #include "mc/model/kinematics.hpp"
@@ -50,17 +51,8 @@ scene_t scene() {
 }
 
 convert::RobotState standing(const Model& m) {
-  Data d(m);
-  Configuration c = Configuration::neutral(m);
-  for (const char* side : {"l_", "r_"}) {
-    c.q[m.joint(std::string(side) + "hip_pitch")] = -0.15;
-    c.q[m.joint(std::string(side) + "knee")] = 0.3;
-    c.q[m.joint(std::string(side) + "ankle_pitch")] = -0.15;
-  }
-  forward_kinematics(m, d, c);
-  c.base_position.z() = -frame_pose(m, d, m.frame("l_sole")).p.z();
   convert::RobotState s;
-  s.config = c;
+  s.config = testing::crouched_configuration(m);
   return s;
 }
 

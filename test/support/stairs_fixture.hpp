@@ -4,6 +4,7 @@
 
 #include <stdexcept>
 
+#include "crouched_start.hpp"
 #include "mc/collision/collision_checker.hpp"
 #include "mc/model/kinematics.hpp"
 #include "mc/plan/contact_sequence.hpp"
@@ -31,20 +32,6 @@ inline Contact rail_contact(const std::string& label, double x) {
   c.target = "handrail";          // the scenes' graspable rail, which the gripper closes on
   c.pose.p = Vec3(x, 0.75, 1.2);  // the rail: 0.75 m to the left, 1.2 m high
   return c;
-}
-
-// Knees bent a little, soles on z = 0.
-inline ComConfiguration crouched_start(const Model& m) {
-  Data d(m);
-  Configuration c = Configuration::neutral(m);
-  for (const char* side : {"l_", "r_"}) {
-    c.q[m.joint(std::string(side) + "hip_pitch")] = -0.15;
-    c.q[m.joint(std::string(side) + "knee")] = 0.3;
-    c.q[m.joint(std::string(side) + "ankle_pitch")] = -0.15;
-  }
-  forward_kinematics(m, d, c);
-  c.base_position.z() = -frame_pose(m, d, m.frame("l_sole")).p.z();
-  return to_com_configuration(m, d, c);
 }
 
 inline StanceOptions toro_stance_options() {
