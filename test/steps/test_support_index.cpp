@@ -120,6 +120,23 @@ TEST(SupportIndex, AToeStaysShortOfTheRiserByTheClearance) {
   EXPECT_TRUE(index.has_support(0.25 - side - clearance - 0.005, 0.0, kPi / 2, -0.1, 0.1, foot, p));
 }
 
+// A block turned 45 degrees whose corner points into the sole's side, between its corners: no
+// corner of the footprint is under it, and still the foot would stand in it.
+TEST(SupportIndex, ATurnedBlockBetweenTheSolesCornersIsNoPlaceForIt) {
+  const StepSurface ground = polygon(1, {{-1, -1, 0}, {2, -1, 0}, {2, 1, 0}, {-1, 1, 0}});
+  const double h = 0.1;  // the block's half diagonal; its corner at y = y_corner
+  Footprint foot;
+  foot.length = 0.18, foot.width = 0.09, foot.margin = 0.01;
+  const double side = 0.5 * foot.width + foot.margin, clearance = 0.005;
+  for (const double gap : {-0.01, 0.01}) {  // the corner 1 cm inside the grown footprint, or outside
+    const double yc = side + clearance + gap;
+    const StepSurface block = polygon(2, {{0, yc, 0.05}, {h, yc + h, 0.05}, {0, yc + 2 * h, 0.05}, {-h, yc + h, 0.05}});
+    const SupportIndex index({ground, block}, 0.3, 0.1, 1.0, clearance);
+    Placement p;
+    EXPECT_EQ(index.has_support(0.0, 0.0, 0.0, -0.1, 0.1, foot, p), gap > 0) << "corner gap " << gap;
+  }
+}
+
 // With a shin clearance, a riser taller than `above` keeps that much more room beyond the toe; a
 // lower one (a step shorter than the shank's lowest point) keeps the toe clearance alone.
 TEST(SupportIndex, ATallRiserKeepsTheShinClearanceBeyondTheToe) {

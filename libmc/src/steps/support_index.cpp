@@ -216,6 +216,30 @@ bool SupportIndex::inside(int s, double x, double y) const {
   return in;
 }
 
+// Separating axes of two convex quadrilaterals: the solid's two axes and the sole's edge normals.
+bool SupportIndex::overlaps_solid(const Surface& t, const std::array<Eigen::Vector2d, 4>& sole) const {
+  if (!(t.solid_half.minCoeff() > 0)) return false;
+  const Eigen::Vector2d v(-t.solid_axis.y(), t.solid_axis.x());
+  const std::array<Eigen::Vector2d, 4> solid = {
+      t.solid_centre - t.solid_half.x() * t.solid_axis - t.solid_half.y() * v,
+      t.solid_centre + t.solid_half.x() * t.solid_axis - t.solid_half.y() * v,
+      t.solid_centre + t.solid_half.x() * t.solid_axis + t.solid_half.y() * v,
+      t.solid_centre - t.solid_half.x() * t.solid_axis + t.solid_half.y() * v};
+  auto separated = [](const std::array<Eigen::Vector2d, 4>& p, const std::array<Eigen::Vector2d, 4>& q,
+                      const Eigen::Vector2d& n) {
+    double p0 = 1e300, p1 = -1e300, q0 = 1e300, q1 = -1e300;
+    for (const auto& x : p) p0 = std::min(p0, n.dot(x)), p1 = std::max(p1, n.dot(x));
+    for (const auto& x : q) q0 = std::min(q0, n.dot(x)), q1 = std::max(q1, n.dot(x));
+    return p1 < q0 || q1 < p0;
+  };
+  for (const auto* poly : {&solid, &sole})
+    for (int i = 0; i < 4; ++i) {
+      const Eigen::Vector2d e = (*poly)[(i + 1) % 4] - (*poly)[i];
+      if (separated(solid, sole, Eigen::Vector2d(-e.y(), e.x()))) return false;
+    }
+  return true;
+}
+
 bool SupportIndex::in_solid(const Surface& t, double x, double y) const {
   const Eigen::Vector2d d = Eigen::Vector2d(x, y) - t.solid_centre;
   return std::fabs(d.dot(t.solid_axis)) <= t.solid_half.x() &&
@@ -273,6 +297,28 @@ bool SupportIndex::has_support(double x, double y, double cos_yaw, double sin_ya
     const double ca = a + clearance_, cb = b + clearance_;
     const Vec3 corner = ((c & 1) ? ca : -ca) * best_R.col(0) + ((c & 2) ? cb : -cb) * best_R.col(1);
     if (under_another(x + corner.x(), y + corner.y())) return false;
+  }
+  // ... nor overlapping a higher solid between its corners: a block turned against the sole pokes
+  // a corner into its side while every corner of the footprint is clear (the contact planner's
+  // stances then found the foot 5-40 mm inside the block).
+  {
+    const double ca = a + clearance_, cb = b + clearance_;
+    const Eigen::Vector2d c(x, y), u = ca * best_R.col(0).head<2>(), v = cb * best_R.col(1).head<2>();
+    const std::array<Eigen::Vector2d, 4> sole = {c - u - v, c + u - v, c + u + v, c - u + v};
+    double bx0 = 1e300, bx1 = -1e300, by0 = 1e300, by1 = -1e300;
+    for (const auto& p : sole)
+      bx0 = std::min(bx0, p.x()), bx1 = std::max(bx1, p.x()), by0 = std::min(by0, p.y()), by1 = std::max(by1, p.y());
+    const int i0 = std::clamp(static_cast<int>(std::floor((bx0 - gx0_) / cell_)), 0, nx_ - 1),
+              i1 = std::clamp(static_cast<int>(std::floor((bx1 - gx0_) / cell_)), 0, nx_ - 1),
+              j0 = std::clamp(static_cast<int>(std::floor((by0 - gy0_) / cell_)), 0, ny_ - 1),
+              j1 = std::clamp(static_cast<int>(std::floor((by1 - gy0_) / cell_)), 0, ny_ - 1);
+    for (int cj = j0; cj <= j1; ++cj)
+      for (int ci = i0; ci <= i1; ++ci)
+        for (int s : grid_[static_cast<size_t>(cj) * nx_ + ci]) {
+          if (s == best) continue;
+          const double z = height(s, x, y);
+          if (z > best_z + 1e-3 && z <= best_z + headroom_ && overlaps_solid(surfaces_[s], sole)) return false;
+        }
   }
   if (shin_clearance_ > 0)  // the front edge's corners and middle, shin_clearance beyond the toe
     for (const double side : {-b, 0.0, b}) {

@@ -5,6 +5,7 @@
 // A uniform grid over the surfaces' bounding boxes finds the candidates of a point.
 #pragma once
 
+#include <array>
 #include <cstdint>
 #include <string>
 #include <vector>
@@ -92,6 +93,7 @@ class SupportIndex {
                     solid_half = Eigen::Vector2d::Zero();
   };
   bool in_solid(const Surface& t, double x, double y) const;
+  bool overlaps_solid(const Surface& t, const std::array<Eigen::Vector2d, 4>& sole) const;
   std::vector<Surface> surfaces_;
   std::vector<std::string> ignored_;
   double cell_ = 0.1, headroom_ = 1.0, clearance_ = 0.005, gx0_ = 0, gy0_ = 0;
