@@ -12,6 +12,8 @@
 // step set without reaching the goal; every such case and every failure is printed with its
 // reason and the drawn parameters.
 // Usage: bench_plan_family URDF CAPABILITY_YAML CAPABILITY_MAP
+// Footsteps get 5 s, the contact plan 120 s (contact_planner's max_time_limit: a mixed course
+// has 60-80 contact sets).
 // Environment: MC_PLAN_FAMILY_CASES (default 10 per family), MC_PLAN_FAMILY (one family),
 // MC_PLAN_FAMILY_SEED (one seed), MC_BENCH_VERBOSE (every transition's failures).
 #include <algorithm>
@@ -104,6 +106,7 @@ int main(int argc, char** argv) {
         mc::SequencePlanOptions o;
         o.stance = mc::testing::toro_stance_options();
         o.stance.seed = o.path.seed = static_cast<uint64_t>(seed);
+        o.time_limit = 120;  // contact_planner's max_time_limit: the longest plan a request may ask for
         const mc::SequencePlan plan = mc::plan_sequence(model, &checker, problem.sequence, problem.start, o);
         times.push_back(seconds_since(t0));
         ok += plan.ok;

@@ -246,8 +246,7 @@ TEST(SequencePlanner, BacksUpBeforeFailingAndNamesEveryTry) {
   CollisionChecker checker(m, testing::stairs_obstacles(), Configuration::neutral(m));
   const ContactSet initial = {foot_contact("l_sole", "L1", Vec3(0.03, 0.095, 0)),
                               foot_contact("r_sole", "R1", Vec3(0.03, -0.095, 0))};
-  const ContactSequence seq =
-      build_contact_sequence(initial, {foot_contact("r_sole", "R2", Vec3(1.23, -0.4, 0))}, {});
+  const ContactSequence seq = build_contact_sequence(initial, {foot_contact("r_sole", "R2", Vec3(1.23, -0.4, 0))}, {});
   ASSERT_EQ(seq.size(), 3u);  // [L1,R1] -> [L1] -> [L1,R2]
   SequencePlanOptions o;
   o.stance = testing::toro_stance_options();
