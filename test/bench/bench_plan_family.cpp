@@ -8,11 +8,12 @@
 //   BENCH plan_family_<family>_time_median  s   footsteps + contact plan, failures timed too
 //   BENCH plan_family_<family>_time_max     s
 // A case is infeasible when the step planner finds no chain of surfaces within a step of the
-// map leading to the goal (its message names where the chain breaks), or searches its whole
-// step set without reaching the goal; every such case and every failure is printed with its
-// reason and the drawn parameters.
+// map leading to the goal (its message names where the chain breaks), or searches every stance
+// its step set reaches without reaching the goal; a search that spends its budget (20 000
+// expansions, step_planner.yaml's) is a failure. Every such case and every failure is printed
+// with its reason and the drawn parameters.
 // Usage: bench_plan_family URDF CAPABILITY_YAML CAPABILITY_MAP
-// Footsteps get 5 s, the contact plan 120 s (contact_planner's max_time_limit: a mixed course
+// Footsteps get 20 000 expansions, the contact plan 120 s (contact_planner's max_time_limit: a mixed course
 // has 60-80 contact sets).
 // Environment: MC_PLAN_FAMILY_CASES (default 10 per family), MC_PLAN_FAMILY (one family),
 // MC_PLAN_FAMILY_SEED (one seed), MC_BENCH_VERBOSE (every transition's failures).
@@ -79,13 +80,16 @@ int main(int argc, char** argv) {
         const auto t0 = std::chrono::steady_clock::now();
         mc::FootstepGoal goal;
         goal.stance = t.goal;
-        goal.time_limit = 5.0;
+        goal.max_expansions = 20000;  // step_planner.yaml's budget, no wall-clock limit: as the service plans
+        goal.time_limit = 600;
         const mc::FootstepPlan steps =
             search.plan(mc::testing::support_index(t.surfaces, params), t.start_left, t.start_right, goal);
         const std::string what = family + " seed " + std::to_string(seed) + " (" + t.description + ")";
         if (steps.status != mc::FootstepStatus::kOk) {
           times.push_back(seconds_since(t0));
-          if (steps.status == mc::FootstepStatus::kNoPath) {
+          // a proof, not a budget spent: no chain of surfaces within a step, or every reachable
+          // stance of the step set searched
+          if (steps.status == mc::FootstepStatus::kNoPath && steps.message.rfind("no path within", 0) != 0) {
             ++infeasible;
             std::printf("INFEASIBLE %s: %s\n", what.c_str(), steps.message.c_str());
           } else {
