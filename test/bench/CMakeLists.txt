@@ -79,7 +79,9 @@ add_executable(bench_plan_family bench_plan_family.cpp)
 target_link_libraries(bench_plan_family PRIVATE mc_families mc_sim mc_model mc_model_file mc_capability_config)
 target_include_directories(bench_plan_family PRIVATE ${PROJECT_SOURCE_DIR}/test/support ${PROJECT_SOURCE_DIR}/test/libmc)
 target_compile_definitions(bench_plan_family PRIVATE MC_CONFIG_DIR="${MC_CONFIG_DIR}")
-mc_benchmark(lines $<TARGET_FILE:bench_plan_family> ${MC_CONFIG_DIR}/robots/toro/toro.urdf
+# 3 cases per family keep it within the bench's time (10 took 25 minutes); MC_PLAN_FAMILY_CASES
+# for more
+mc_benchmark(lines env MC_PLAN_FAMILY_CASES=3 $<TARGET_FILE:bench_plan_family> ${MC_CONFIG_DIR}/robots/toro/toro.urdf
   ${MC_CONFIG_DIR}/robots/toro/capability.yaml ${MC_CONFIG_DIR}/robots/toro/capability_map.txt)
 
 # the largest packet loss the balancing robot survives, over two network namespaces (root)
