@@ -5,13 +5,10 @@
 //                  [--lcm-url URL] [--timeout S] [--ready-timeout S] [--gap US] [--stall S]
 //                  [--speed X] [--stalls-out FILE] [--answered INPUT=OUTPUT]...
 //
-// The feed starts at the service's first heartbeat in the log. What the service received
-// before it was up is not fed, except the last message of an input channel that came before
-// the heartbeat when the recorded service published an output before that channel came again:
-// it had subscribed before its first heartbeat and received that message (a robot model
-// published once in between), and without it the replayed service would wait for the next one. Before each input it
-// waits until the live service has published as many outputs as the recording holds up to that input, so a service
-// answering every message in turn (whole_body_ctrl) sees the same interleaving as in the recording, and one answering
+// The feed starts at the service's first heartbeat in the log (what it received before it was
+// up, it never saw). Before each input it waits until the live service has published as many
+// outputs as the recording holds up to that input, so a service answering every message in
+// turn (whole_body_ctrl) sees the same interleaving as in the recording, and one answering
 // later from a worker (contact_planner) is waited for (--stall seconds without an answer and it goes
 // on: see below); no wall-clock pacing, only a gap of --gap
 // microseconds between inputs (default 100) so that a service's subscription queue is not
@@ -214,32 +211,6 @@ int main(int argc, char** argv) {
         it->second.push_back(utime_of(e->data, e->datalen));
     }
   }
-  // The inputs received before the first heartbeat that the recorded service had (see above).
-  std::vector<std::pair<std::string, std::vector<uint8_t>>> before_heartbeat;
-  {
-    lcm::LogFile pre(a.log, "r");
-    if (!pre.good()) return std::fprintf(stderr, "mc_replay_feed: cannot read %s\n", a.log.c_str()), 2;
-    std::map<std::string, std::vector<uint8_t>> last;  // input channel -> its last message before the heartbeat
-    std::set<std::string> undecided;
-    bool up = false;
-    while (const lcm::LogEvent* e = pre.readNextEvent()) {
-      if (!up) {
-        up = is_heartbeat_of(*e, a.service);
-        if (up) {
-          for (const auto& [channel, data] : last) undecided.insert(channel);
-        } else if (std::regex_match(e->channel, inputs) && !a.answered.count(e->channel)) {
-          const auto* d = static_cast<const uint8_t*>(e->data);
-          last[e->channel].assign(d, d + e->datalen);
-        }
-        continue;
-      }
-      if (undecided.empty()) break;
-      if (undecided.erase(e->channel)) continue;  // it comes again: the replay feeds it then
-      if (std::regex_match(e->channel, outputs))
-        for (const std::string& channel : undecided) before_heartbeat.emplace_back(channel, last[channel]);
-      if (std::regex_match(e->channel, outputs)) break;
-    }
-  }
   std::map<std::string, AnswerMatch> matches;  // per answering output
   for (auto& [out, utimes] : recorded_answers) matches.emplace(out, AnswerMatch(std::move(utimes)));
   lcm::LogFile log(a.log, "r");
@@ -267,11 +238,6 @@ int main(int argc, char** argv) {
   while (const lcm::LogEvent* e = log.readNextEvent()) {
     if (!started) {
       started = is_heartbeat_of(*e, a.service);
-      for (const auto& [channel, data] : started ? before_heartbeat : decltype(before_heartbeat){}) {
-        feed.lcm.publish(channel, data.data(), static_cast<unsigned>(data.size()));
-        std::printf("fed %s from before %s's first heartbeat (it had received it)\n", channel.c_str(),
-                    a.service.c_str());
-      }
       continue;
     }
     if (std::regex_match(e->channel, outputs)) {

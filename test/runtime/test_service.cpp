@@ -29,6 +29,7 @@ struct Harness {
             if (n == "bogus_joint") return std::string("unknown joint name '") + n + "'";
           return std::string();
         });
+    svc.listen();
   }
 
   void publish_raw(const std::vector<uint8_t>& b) {
@@ -151,6 +152,32 @@ TEST(Service, HeartbeatCarriesNameAndCounters) {
   EXPECT_GE(s.uptime, 0.9);
 }
 
+// The first heartbeat is published when the service subscribes, before it handles a message,
+// and carries what was reported before: a log's messages before it were not heard (replays
+// start there).
+TEST(Service, FirstHeartbeatComesWithTheSubscriptionsBeforeAnyMessage) {
+  Service svc{{"test_service", "memq://", ""}, mc::rt::Config()};
+  std::vector<mc::service_status_t> statuses;
+  int states = 0;
+  svc.subscribe<mc::service_status_t>(
+      mc::channels::MC_STATUS, [&](const mc::service_status_t& s, const mc::rt::Received&) { statuses.push_back(s); });
+  svc.subscribe<mc::robot_state_t>(mc::channels::EST_ROBOT_STATE,
+                                   [&](const mc::robot_state_t&, const mc::rt::Received&) { ++states; });
+  svc.report("a warning before it listens");
+  const auto bytes = encode(valid_state());
+  svc.lcm().publish(mc::channels::EST_ROBOT_STATE, bytes.data(), static_cast<unsigned>(bytes.size()));  // not heard
+  EXPECT_EQ(svc.counters().published, 0);
+  // its first publish makes it listen (an answer may come at once), then sends
+  svc.publish(mc::channels::EST_ROBOT_STATE, valid_state());
+  ASSERT_TRUE(svc.spin_until([&] { return states == 1 && !statuses.empty(); }, 1.0));
+  EXPECT_EQ(statuses.front().messages_received, 0) << "the first heartbeat came after a message was handled";
+  EXPECT_NE(statuses.front().message.find("a warning before it listens"), std::string::npos)
+      << statuses.front().message;
+  EXPECT_EQ(statuses.front().state, mc::service_status_t::DEGRADED);
+  svc.spin_once(0.05);
+  EXPECT_EQ(states, 1) << "a message published before the subscriptions was heard";
+}
+
 TEST(Service, TimersKeepTheirPeriod) {
   Harness h;
   int ticks = 0;
@@ -227,6 +254,7 @@ TEST(Service, EveryTypeDecodesAnEmptyMessageAfterAFullOneAsFresh) {
     Service svc{{"test_service", "memq://", ""}, mc::rt::Config()};
     std::vector<T> received;
     svc.subscribe<T>("TYPE_UNDER_TEST", [&](const T& m, const mc::rt::Received&) { received.push_back(m); });
+    svc.listen();
     for (auto size : {mc::msg::Filler::Size::kRandom, mc::msg::Filler::Size::kEmpty}) {
       mc::msg::Filler f(5, size);
       T m{};

@@ -126,13 +126,29 @@ bool Service::stopping() const {
 void Service::add_subscription(const std::string& channel, std::unique_ptr<Subscription> sub) {
   Subscription* raw = sub.get();
   subscriptions_.push_back(std::move(sub));
+  if (listening_)
+    listen_to(channel, raw);
+  else
+    unheard_.emplace_back(channel, raw);
+}
+
+void Service::listen_to(const std::string& channel, Subscription* sub) {
   lcm::Subscription* lcm_sub = lcm_->subscribeFunction<Subscription*>(
       channel,
       [](const lcm::ReceiveBuffer* rbuf, const std::string& ch, Subscription* s) {
         s->on_raw(rbuf->data, rbuf->data_size, Received{ch, rbuf->recv_utime, rbuf->data_size});
       },
-      raw);
+      sub);
   if (lcm_sub) lcm_sub->setQueueCapacity(kSubscriptionQueue);
+}
+
+void Service::listen() {
+  if (listening_) return;
+  listening_ = true;
+  for (const auto& [channel, sub] : unheard_) listen_to(channel, sub);
+  unheard_.clear();
+  last_immediate_status_ = {};
+  publish_status(true);
 }
 
 void Service::deliver(const std::string& channel, const void* data, size_t size, int64_t receive_utime) {
@@ -168,6 +184,7 @@ void Service::report(const std::string& message) {
 
 void Service::publish_status(bool immediate) {
   const auto now = Clock::now();
+  if (!listening_ && state_ < State::kError) return;                           // sent by the first spin
   if (immediate && now - last_immediate_status_ < kMinStatusInterval) return;  // sent by a later spin
   mc::service_status_t s;
   s.utime = wall_utime();
@@ -189,6 +206,7 @@ void Service::publish_status(bool immediate) {
 }
 
 bool Service::publish_raw(const std::string& channel, const void* data, size_t size) {
+  listen();  // what it publishes may be answered at once (bullet_sim's first state in lockstep)
   if (lcm_->publish(channel, data, static_cast<unsigned>(size)) != 0) {
     set_state(State::kError, "LCM failed to publish on " + channel + " (" + std::to_string(size) + " bytes)");
     return false;
@@ -221,6 +239,7 @@ void Service::run_due_timers() {
 
 bool Service::spin_once(double timeout_s) {
   if (stopping()) return false;
+  listen();
   auto deadline = Clock::now() + std::chrono::duration_cast<Clock::duration>(std::chrono::duration<double>(timeout_s));
   for (const auto& t : timers_) deadline = std::min(deadline, t.next);
   if (status_pending_) deadline = std::min(deadline, last_immediate_status_ + kMinStatusInterval);

@@ -126,6 +126,12 @@ class Service {
   // Runs `fn` every `period_s` seconds of wall time, the first time one period from now.
   void every(double period_s, std::function<void()> fn);
 
+  // Subscribes to the channels given so far and publishes the first heartbeat, before any
+  // message is handled; the first spin or publish does it otherwise (what a service publishes may
+  // be answered at once). What a log holds before a service's first heartbeat, the service never
+  // heard (a replay starts feeding there); until then only errors reach MC_STATUS. Later
+  // subscriptions listen at once.
+  void listen();
   // Handles messages and due timers for at most `timeout_s` seconds (returns early after
   // the first batch of messages). Returns false once shutdown was requested.
   bool spin_once(double timeout_s);
@@ -161,6 +167,7 @@ class Service {
   };
 
   void add_subscription(const std::string& channel, std::unique_ptr<Subscription> sub);
+  void listen_to(const std::string& channel, Subscription* sub);
   void reject(const std::string& channel, const std::string& reason);
   void publish_status(bool immediate);
   bool publish_raw(const std::string& channel, const void* data, size_t size);
@@ -171,6 +178,8 @@ class Service {
   Logger log_;
   std::unique_ptr<lcm::LCM> lcm_;
   std::vector<std::unique_ptr<Subscription>> subscriptions_;
+  std::vector<std::pair<std::string, Subscription*>> unheard_;               // subscribed before the first spin
+  bool listening_ = false;                                                   // the first spin has subscribed them
   std::map<std::string, std::vector<std::unique_ptr<Subscription>>> local_;  // handle()
   std::vector<std::shared_ptr<void>> latest_holders_;
   std::vector<Timer> timers_;
