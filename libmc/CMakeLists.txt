@@ -12,6 +12,7 @@ add_library(mc_model
   src/model/convex_hull.cpp
   src/model/kinematics.cpp
   src/model/com_coordinates.cpp
+  src/model/centroidal.cpp
   src/model/plausibility.cpp)
 target_include_directories(mc_model PUBLIC include)
 target_link_libraries(mc_model PUBLIC Eigen3::Eigen PRIVATE urdfdom::urdfdom_model tinyxml console_bridge assimp::assimp

@@ -103,8 +103,13 @@ mc::rt::ConfigSchema schema() {
   s.add("timing.force_acceleration", 1500.0, "[N/s^2]", 1e-6);
   s.add("timing.time_scale", 1.0, "> 1 slows the motion down", 0.01, 100.0);
   s.add("timing.single_support_cop_share", 0.25,
-        "on one sole the CoM's acceleration may move the CoP by this share of stance.cop_margin (h a / g); 0: no limit",
+        "on one sole the motion's accelerations may move the CoP by this share of stance.cop_margin (CoM and angular "
+        "momentum); 0: no limit",
         0.0, 1.0);
+  s.add("timing.through_nodes", true,
+        "move through the path's nodes, at rest only at stances (false: rest at every node)");
+  s.add("timing.touchdown_distance", 0.01, "[m] within this of its tread a sole touching down ...", 0.0, 1.0);
+  s.add("timing.touchdown_speed", 0.02, "[m/s] ... approaches it at most this fast (0: no limit)", 0.0, 10.0);
   return s;
 }
 
@@ -438,6 +443,9 @@ int run(Service& svc) {
   o.force_rate = cfg.get<double>("timing.force_rate");
   o.force_acceleration = cfg.get<double>("timing.force_acceleration");
   o.time_scale = cfg.get<double>("timing.time_scale");
+  o.through_nodes = cfg.get<bool>("timing.through_nodes");
+  o.touchdown_distance = cfg.get<double>("timing.touchdown_distance");
+  o.touchdown_speed = cfg.get<double>("timing.touchdown_speed");
 
   svc.subscribe<mc::robot_model_t>(mc::channels::ROBOT_MODEL,
                                    [&](const mc::robot_model_t& m, const mc::rt::Received&) { p.on_model(m); });

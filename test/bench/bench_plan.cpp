@@ -1,10 +1,11 @@
 // Whole multi-contact plans (Sec. V-D) for the paper's three 0.05 m steps with the handrail and
 // for building stairs with 0.15 m risers, over 20 seeds each. BENCH: mean and worst planning
-// time, success rate.
+// time, success rate, the motion's duration (and, for seed 1, the same path at rest at every node).
 #include <algorithm>
 #include <cstdio>
 #include <cstdlib>
 
+#include "bench_stats.hpp"
 #include "mc/plan/sequence_planner.hpp"
 #include "model_fixtures.hpp"
 #include "scene.hpp"
@@ -19,7 +20,7 @@ std::vector<mc::Obstacle> obstacles(const std::string& scene) {
 void run(const char* name, const std::string& scene, const mc::ContactSequence& seq, int seeds) {
   const mc::Model& m = mc::testing::toro();
   mc::CollisionChecker checker(m, obstacles(scene), mc::Configuration::neutral(m));
-  std::vector<double> times;
+  std::vector<double> times, motions;
   int ok = 0;
   // per transition, over the seeds: time in the stance IK and in CBiRRT, attempts
   std::vector<mc::TransitionStats> total;
@@ -31,6 +32,16 @@ void run(const char* name, const std::string& scene, const mc::ContactSequence& 
     const mc::SequencePlan plan = mc::plan_sequence(m, &checker, seq, mc::testing::crouched_start(m), o);
     times.push_back(plan.planning_time);
     ok += plan.ok;
+    if (plan.ok) motions.push_back(plan.duration);
+    if (seed == 1 && plan.ok) {  // the same path (same seed) at rest at every node, as before issue 15
+      o.through_nodes = false;
+      const mc::SequencePlan stops = mc::plan_sequence(m, &checker, seq, mc::testing::crouched_start(m), o);
+      if (stops.ok && stops.waypoints.size() == plan.waypoints.size()) {
+        std::printf("BENCH plan_%s_motion_through_nodes %.1f s\n", name, plan.duration);
+        std::printf("BENCH plan_%s_motion_at_rest_every_node %.1f s\n", name, stops.duration);
+        std::printf("BENCH plan_%s_motion_speedup %.2f x\n", name, stops.duration / plan.duration);
+      }
+    }
     if (!plan.ok && std::getenv("MC_BENCH_VERBOSE"))
       std::fprintf(stderr, "%s seed %d: %s\n", name, seed, plan.message.c_str());
     if (std::getenv("MC_BENCH_VERBOSE"))
@@ -66,6 +77,7 @@ void run(const char* name, const std::string& scene, const mc::ContactSequence& 
   std::printf("BENCH plan_%s_time_max %.3f s\n", name, *std::max_element(times.begin(), times.end()));
   std::printf("BENCH plan_%s_success %.0f %%\n", name, 100.0 * ok / seeds);
   std::printf("BENCH plan_%s_contact_sets %zu 1\n", name, seq.size());
+  if (!motions.empty()) std::printf("BENCH plan_%s_motion_median %.1f s\n", name, mc::testing::median(motions));
   std::fflush(stdout);
 }
 

@@ -1,6 +1,7 @@
 // Kinematics against central finite differences at 100 random configurations.
 #include <gtest/gtest.h>
 
+#include "mc/model/centroidal.hpp"
 #include "mc/model/com_coordinates.hpp"
 #include "mc/model/kinematics.hpp"
 #include "model_fixtures.hpp"
@@ -117,6 +118,38 @@ TEST(Kinematics, GravityIsTheGradientOfPotentialEnergy) {
       // V ~ 750 J: relative tolerance
       ASSERT_NEAR(d.gravity[k], fd, kTol * 1e3) << "coordinate " << k;
     }
+  }
+}
+
+// Each column of A against the angular momentum about the CoM of the motion along that
+// coordinate: sum over bodies of I_b w_b + m_b (c_b - c) x v_cb, with the bodies' velocities by
+// central differences. Translating the whole robot moves no angular momentum.
+TEST(Kinematics, CentroidalAngularMomentumMatrixMatchesFiniteDifferences) {
+  const Model& m = toro();
+  std::mt19937_64 rng(11);
+  for (int trial = 0; trial < 10; ++trial) {
+    const Configuration c = random_configuration(m, rng);
+    Data d(m);
+    forward_kinematics(m, d, c);
+    center_of_mass(m, d);
+    Eigen::MatrixXd A(3, m.nv());
+    centroidal_angular_momentum_matrix(m, d, A);
+    for (int k = 0; k < m.nv(); ++k) {
+      Data plus(m), minus(m);
+      forward_kinematics(m, plus, perturbed(c, k, kStep));
+      forward_kinematics(m, minus, perturbed(c, k, -kStep));
+      center_of_mass(m, plus), center_of_mass(m, minus);
+      Vec3 L = Vec3::Zero();
+      for (size_t b = 0; b < m.bodies.size(); ++b) {
+        const Mat3 R = d.body[b].R;
+        const Vec3 w = log_so3(plus.body[b].R * minus.body[b].R.transpose()) / (2 * kStep);
+        const Vec3 v = (plus.body_com[b] - minus.body_com[b]) / (2 * kStep);
+        const BodyInertia& in = m.bodies[b].inertia;
+        L += R * in.inertia * R.transpose() * w + in.mass * (d.body_com[b] - d.com).cross(v);
+      }
+      EXPECT_LT((A.col(k) - L).norm(), 1e-5 * (1 + L.norm())) << "column " << k << " trial " << trial;
+    }
+    EXPECT_LT(A.leftCols<3>().norm(), 1e-9);
   }
 }
 

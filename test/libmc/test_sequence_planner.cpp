@@ -5,9 +5,11 @@
 #include <algorithm>
 #include <atomic>
 #include <chrono>
+#include <cstdio>
 #include <functional>
 #include <thread>
 
+#include "mc/model/com_coordinates.hpp"
 #include "mc/model/kinematics.hpp"
 #include "mc/plan/sequence_planner.hpp"
 #include "model_fixtures.hpp"
@@ -93,6 +95,65 @@ TEST(SequencePlanner, TheFinalSetIsLoadedWithinThePlanningMargins) {
     EXPECT_LE(F.head<2>().norm(), o.friction_scale * set[c].friction * F[2] + 1e-6) << set[c].label;
   }
   EXPECT_EQ(soles, 2);
+}
+
+// The motion goes through the path's nodes (issue 15 item 5) and rests only at the stances that
+// end a transition and where the holding set changes; each sole touching down approaches its
+// tread at most at touchdown_speed once within touchdown_distance of it. The same path at rest
+// at every node takes more than 1.3 times as long (rest to rest peaks at 1.875 times its mean
+// velocity; stances, lifts and touchdowns keep some of that).
+TEST(SequencePlanner, MovesThroughItsNodesAndRestsAtEveryStance) {
+  const Model& m = toro();
+  CollisionChecker checker(m, testing::stairs_obstacles(), Configuration::neutral(m));
+  const ContactSequence seq = paper_sequence(2);
+  SequencePlanOptions o;
+  o.stance = testing::toro_stance_options();
+  const SequencePlan plan = plan_sequence(m, &checker, seq, testing::crouched_start(m), o);
+  ASSERT_TRUE(plan.ok) << plan.message;
+  validate(m, checker, plan);
+  const auto& w = plan.waypoints;
+  int moving = 0, interior = 0;
+  Data data(m);
+  Mat6X J(6, m.nv());
+  for (size_t i = 0; i < w.size(); ++i) {
+    ASSERT_EQ(w[i].joint_velocity.size(), m.nq());
+    const double speed = w[i].joint_velocity.norm() + w[i].com_velocity.norm();
+    const bool stance = i == 0 || i + 1 == w.size() || w[i + 1].phase != w[i].phase ||
+                        w[i + 1].contact_set != w[i].contact_set || w[i - 1].contact_set != w[i].contact_set;
+    if (stance) {
+      EXPECT_EQ(speed, 0.0) << "waypoint " << i << " ends a transition or changes the holding set";
+      continue;
+    }
+    ++interior;
+    moving += speed > 1e-3;
+    // a sole about to touch down: its velocity along its tread's normal (J nu of the waypoint)
+    const size_t phase = static_cast<size_t>(w[i].phase);
+    for (const Contact& c : seq[phase + 1]) {
+      if (std::any_of(seq[phase].begin(), seq[phase].end(), [&](const Contact& o2) { return o2.label == c.label; }))
+        continue;
+      forward_kinematics(m, data, w[i].config);
+      const Vec3 off = frame_pose(m, data, m.frame(c.end_effector)).p - c.pose.p;
+      const double height = c.pose.R.col(2).dot(off);
+      if (c.type != Contact::Type::kUnilateral || std::fabs(height) > o.touchdown_distance ||
+          (off - height * c.pose.R.col(2)).norm() > 0.5 * (c.rect_max - c.rect_min).norm())
+        continue;
+      com_jacobian(m, data);
+      Eigen::VectorXd nu_c(m.nv());
+      nu_c << w[i].com_velocity, w[i].hip_angular_velocity, w[i].joint_velocity;
+      frame_jacobian(m, data, m.frame(c.end_effector), Reference::kWorldAligned, J);
+      const Vec3 v = (J * hip_velocity(data, nu_c)).head<3>();
+      EXPECT_LE(std::fabs(c.pose.R.col(2).dot(v)), o.touchdown_speed * 1.02) << c.label << " at waypoint " << i;
+    }
+  }
+  EXPECT_GT(moving, interior * 9 / 10) << "the motion stops at most of its path nodes";
+  SequencePlanOptions stops = o;
+  stops.through_nodes = false;
+  const SequencePlan slow = plan_sequence(m, &checker, seq, testing::crouched_start(m), stops);
+  ASSERT_TRUE(slow.ok) << slow.message;
+  ASSERT_EQ(slow.waypoints.size(), w.size()) << "the same seed plans the same path";
+  for (const auto& x : slow.waypoints) EXPECT_EQ(x.joint_velocity.norm(), 0.0);
+  EXPECT_GT(slow.duration, 1.3 * plan.duration) << slow.duration << " s at rest at every node, " << plan.duration;
+  std::printf("two steps: %.1f s through the nodes, %.1f s at rest at every node\n", plan.duration, slow.duration);
 }
 
 // Lift-then-step: the first 0.15 m step of the building stairs goes through the two via stances,

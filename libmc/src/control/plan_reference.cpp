@@ -4,6 +4,7 @@
 #include <set>
 #include <stdexcept>
 
+#include "mc/model/com_coordinates.hpp"
 #include "mc/model/kinematics.hpp"
 
 namespace mc {
@@ -55,13 +56,48 @@ PlanReference::PlanReference(const Model& model, SequencePlan plan, double conta
   }
   sample_.reference.q = Eigen::VectorXd::Zero(model.nq());
   sample_.reference.interaction.reserve(2 * end_effectors_.size());
+  // [x_c, R_b, q] through the waypoints with the plan's velocities; the free end effectors'
+  // poses with velocities of the same rule (zero where the plan is at rest)
+  PathLayout kinematics, poses;
+  kinematics.euclidean(3).rotation().euclidean(model.nq());
+  for (size_t e = 0; e < end_effectors_.size(); ++e) poses.euclidean(3).rotation();
+  std::vector<Eigen::VectorXd> y, y_rate, ee, ee_rate;
+  std::vector<double> times;
   Data data(model);
+  Mat6X J(6, model.nv());
   for (const auto& w : plan_.waypoints) {
+    const Eigen::Quaterniond q(w.y.base_rotation);
+    Eigen::VectorXd p(7 + model.nq()), v = Eigen::VectorXd::Zero(6 + model.nq());
+    p << w.y.com, q.w(), q.x(), q.y(), q.z(), w.y.q;
+    v.head<3>() = w.com_velocity;
+    v.segment<3>(3) = w.y.base_rotation.transpose() * w.hip_angular_velocity;  // body axes
+    if (w.joint_velocity.size() == model.nq()) v.tail(model.nq()) = w.joint_velocity;
+    y.push_back(p), y_rate.push_back(v), times.push_back(w.time);
+    // the end effectors' twists of that motion: J nu, nu the hip velocity of (xdot_c, w_b, qdot)
     forward_kinematics(model, data, w.config);
-    std::vector<Pose> poses;
-    for (const auto& ee : end_effectors_) poses.push_back(frame_pose(model, data, model.frame(ee)));
-    ee_pose_.push_back(poses);
+    com_jacobian(model, data);
+    Eigen::VectorXd nu_c(model.nv());
+    nu_c << w.com_velocity, w.hip_angular_velocity, v.tail(model.nq());
+    const Eigen::VectorXd nu = hip_velocity(data, nu_c);
+    Eigen::VectorXd pose(7 * end_effectors_.size()), twist(6 * end_effectors_.size());
+    for (size_t e = 0; e < end_effectors_.size(); ++e) {
+      const int frame = model.frame(end_effectors_[e]);
+      const Pose f = frame_pose(model, data, frame);
+      const Eigen::Quaterniond r(f.R);
+      pose.segment<7>(static_cast<Eigen::Index>(7 * e)) << f.p, r.w(), r.x(), r.y(), r.z();
+      frame_jacobian(model, data, frame, Reference::kWorldAligned, J);
+      const Vec6 t = J * nu;
+      twist.segment<6>(static_cast<Eigen::Index>(6 * e)) << t.head<3>(), f.R.transpose() * t.tail<3>();  // body
+    }
+    ee.push_back(pose), ee_rate.push_back(twist);
   }
+  y_path_ = std::make_shared<const MinimumJerkPath>(kinematics, y, times, y_rate);
+  // the twists clamped so that no pose overshoots its waypoint (a swing sole passing below its
+  // placement touches down early)
+  ee_path_ = std::make_shared<const MinimumJerkPath>(
+      poses, ee, times, MinimumJerkPath::monotone_velocities(poses, ee, times, std::move(ee_rate)));
+  y_path_->sample(0.0, y_sample_);
+  ee_path_->sample(0.0, ee_sample_);
 }
 
 const PlanReference::Sample& PlanReference::sample(double t) {
@@ -81,16 +117,17 @@ const PlanReference::Sample& PlanReference::sample(double t) {
   const PlanWaypoint& b = wps[j];
   const double T = b.time - a.time;
   const double tau = T > 0 ? std::clamp((t - a.time) / T, 0.0, 1.0) : 1.0;
-  const double s = tau * tau * tau * (10 - 15 * tau + 6 * tau * tau);
-  const double ds = T > 0 ? 30 * tau * tau * (1 - tau) * (1 - tau) / T : 0.0;
+  const double s = tau * tau * tau * (10 - 15 * tau + 6 * tau * tau);  // blends the loads and wrenches
 
   BalanceReference& r = sample_.reference;
-  r.com = a.y.com + s * (b.y.com - a.y.com);
-  r.com_velocity = ds * (b.y.com - a.y.com);
-  const Vec3 theta = log_so3(a.y.base_rotation.transpose() * b.y.base_rotation);  // body axes
-  r.hip_rotation = a.y.base_rotation * exp_so3(s * theta);
-  r.hip_angular_velocity = a.y.base_rotation * (ds * theta);
-  r.q = a.y.q + s * (b.y.q - a.y.q);
+  y_path_->sample(t, y_sample_);
+  ee_path_->sample(t, ee_sample_);
+  const Eigen::VectorXd& yp = y_sample_.point;
+  r.com = yp.head<3>();
+  r.com_velocity = y_sample_.velocity.head<3>();
+  r.hip_rotation = Eigen::Quaterniond(yp[3], yp[4], yp[5], yp[6]).normalized().toRotationMatrix();
+  r.hip_angular_velocity = y_sample_.velocity.segment<3>(3);
+  r.q = yp.tail(model_.nq());
 
   sample_.segment = static_cast<int>(i);
   sample_.phase = b.phase;
@@ -133,13 +170,10 @@ const PlanReference::Sample& PlanReference::sample(double t) {
     if (balancing) continue;
     BalanceReference::Interaction& in = r.interaction[next++];
     in.end_effector = end_effectors_[e];
-    const Pose& pa = ee_pose_[i][e];
-    const Pose& pb = ee_pose_[j][e];
-    in.pose.p = pa.p + s * (pb.p - pa.p);
-    const Vec3 rot = log_so3(pa.R.transpose() * pb.R);
-    in.pose.R = pa.R * exp_so3(s * rot);
-    in.velocity.head<3>() = ds * (pb.p - pa.p);
-    in.velocity.tail<3>() = pa.R * (ds * rot);
+    const auto pose = ee_sample_.point.segment<7>(static_cast<Eigen::Index>(7 * e));
+    in.pose.p = pose.head<3>();
+    in.pose.R = Eigen::Quaterniond(pose[3], pose[4], pose[5], pose[6]).normalized().toRotationMatrix();
+    in.velocity = ee_sample_.velocity.segment<6>(static_cast<Eigen::Index>(6 * e));
     in.orientation = true;
     in.gain_scale = 1.0;
   }

@@ -7,6 +7,7 @@
 #include <map>
 #include <random>
 
+#include "mc/model/centroidal.hpp"
 #include "mc/model/kinematics.hpp"
 
 namespace mc {
@@ -117,27 +118,115 @@ std::vector<ComConfiguration> swing_vias(const Model& model, CollisionChecker* c
   return vias;
 }
 
-// Per segment, the shortest duration at which the CoM's horizontal acceleration on a single sole
-// shifts its centre of pressure (h a / g) by at most single_support_cop_share of the CoP margin.
-std::vector<double> single_support_durations(const Model& model, const ContactSequence& sequence,
-                                             const std::vector<PlanWaypoint>& waypoints,
-                                             const SequencePlanOptions& options) {
-  std::vector<double> out(waypoints.empty() ? 0 : waypoints.size() - 1, 0.0);
-  const double g = model.gravity.norm();
+// Per segment held by one sole, the shift of its centre of pressure that the motion's
+// accelerations cause, kept within single_support_cop_share of the CoP margin along each axis of
+// the sole. The zero-moment point with angular momentum about the CoM (the quasi-static plan puts
+// the CoP under the CoM):
+//   dp_x = -(h xddot_c + Ldot_y / m) / g,   dp_y = -(h yddot_c - Ldot_x / m) / g,
+// h the CoM's height above the sole and Ldot = A_c (xddot_c, wdot_b, qddot) (centroidal.hpp; the
+// velocity products left out), at both ends of the segment.
+std::vector<std::vector<PathLimits::LinearBound>> single_support_bounds(const Model& model,
+                                                                        const ContactSequence& sequence,
+                                                                        const std::vector<PlanWaypoint>& waypoints,
+                                                                        const SequencePlanOptions& options,
+                                                                        int velocity_size) {
+  std::vector<std::vector<PathLimits::LinearBound>> out(waypoints.empty() ? 0 : waypoints.size() - 1);
+  const double g = model.gravity.norm(), m = model.total_mass;
   const Eigen::Vector2d shift = options.single_support_cop_share * options.cop_margin;
-  if (!(g > 0) || !(shift.minCoeff() > 0)) return out;
+  if (!(g > 0) || !(m > 0) || !(shift.minCoeff() > 0)) return out;
+  Data data(model);
+  Eigen::MatrixXd A(3, model.nv());
   for (size_t i = 1; i < waypoints.size(); ++i) {
     const ContactSet& set = sequence[static_cast<size_t>(waypoints[i].phase)];
     if (set.size() != 1 || set[0].type != Contact::Type::kUnilateral) continue;
     const Pose& sole = set[0].pose;
-    const Vec3 a = waypoints[i - 1].y.com, b = waypoints[i].y.com;
-    const double h = std::max(a.z(), b.z()) - sole.p.z();
-    if (!(h > 0)) continue;
-    const Vec3 d = sole.R.transpose() * (b - a);  // sole axes
-    for (int axis = 0; axis < 2; ++axis)
-      out[i - 1] = std::max(out[i - 1], MinimumJerkPath::duration_for_acceleration(d[axis], g * shift[axis] / h));
+    const Mat3& R_start = waypoints[i - 1].y.base_rotation;  // the path's hip rates are in its axes
+    for (const PlanWaypoint* w : {&waypoints[i - 1], &waypoints[i]}) {
+      forward_kinematics(model, data, w->config);
+      com_jacobian(model, data);
+      centroidal_angular_momentum_matrix(model, data, A);
+      to_com_jacobian(data, A);
+      const double h = w->y.com.z() - sole.p.z();
+      if (!(h > 0)) continue;
+      Eigen::MatrixXd world = Eigen::MatrixXd::Zero(3, velocity_size);  // dp in world axes
+      const auto L = [&](int axis) {
+        Eigen::RowVectorXd row = Eigen::RowVectorXd::Zero(velocity_size);
+        row.segment<3>(3) = A.row(axis).segment<3>(3) * R_start;
+        row.segment(6, model.nq()) = A.row(axis).tail(model.nq());
+        return row;
+      };
+      world.row(0) = -L(1) / (m * g);
+      world.row(1) = L(0) / (m * g);
+      world(0, 0) -= h / g, world(1, 1) -= h / g;
+      PathLimits::LinearBound b;
+      b.rows = (sole.R.transpose() * world).topRows(2);
+      b.bound = shift;
+      out[i - 1].push_back(std::move(b));
+    }
   }
   return out;
+}
+
+// Per segment, where a sole is about to touch down: within touchdown_distance of its placement's
+// surface and over the placement at either end of the segment, its approach along the normal is
+// at most touchdown_speed, so that the controller's tracking error (a few mm) makes contact softly
+// rather than at the descent's speed before the plan loads the sole.
+void add_touchdown_bounds(const Model& model, const ContactSequence& sequence,
+                          const std::vector<PlanWaypoint>& waypoints, const SequencePlanOptions& options,
+                          int velocity_size, std::vector<std::vector<PathLimits::LinearBound>>& out) {
+  if (!(options.touchdown_speed > 0) || !(options.touchdown_distance > 0)) return;
+  Data data(model);
+  Mat6X J(6, model.nv());
+  for (size_t i = 1; i < waypoints.size(); ++i) {
+    const size_t phase = static_cast<size_t>(waypoints[i].phase);
+    if (phase + 1 >= sequence.size()) continue;
+    for (const Contact& c : sequence[phase + 1]) {
+      if (c.type != Contact::Type::kUnilateral) continue;
+      const bool held = std::any_of(sequence[phase].begin(), sequence[phase].end(), [&](const Contact& o) {
+        return o.end_effector == c.end_effector && o.label == c.label;
+      });
+      if (held) continue;  // not a touchdown
+      const int frame = model.frame(c.end_effector);
+      const Vec3 n = c.pose.R.col(2);
+      const Mat3& R_start = waypoints[i - 1].y.base_rotation;
+      for (const PlanWaypoint* w : {&waypoints[i - 1], &waypoints[i]}) {
+        forward_kinematics(model, data, w->config);
+        const Vec3 off = frame_pose(model, data, frame).p - c.pose.p;
+        const double height = n.dot(off);
+        // over its placement (within the sole's half diagonal), not below its surface
+        if (height > options.touchdown_distance || height < -options.touchdown_distance ||
+            (off - height * n).norm() > 0.5 * (c.rect_max - c.rect_min).norm())
+          continue;
+        com_jacobian(model, data);
+        frame_jacobian(model, data, frame, Reference::kWorldAligned, J);
+        Eigen::MatrixXd Jc = J;
+        to_com_jacobian(data, Jc);
+        const Eigen::RowVectorXd normal = n.transpose() * Jc.topRows<3>();  // over (xdot_c, w_b, qdot)
+        PathLimits::LinearBound b;
+        b.of = PathLimits::LinearBound::Of::kVelocity;
+        b.rows = Eigen::MatrixXd::Zero(1, velocity_size);
+        b.rows.block(0, 0, 1, 3) = normal.head<3>();
+        b.rows.block(0, 3, 1, 3) = normal.segment<3>(3) * R_start;
+        b.rows.block(0, 6, 1, model.nq()) = normal.tail(model.nq());
+        b.bound = Eigen::VectorXd::Constant(1, options.touchdown_speed);
+        out[i - 1].push_back(std::move(b));
+      }
+    }
+  }
+}
+
+// Where the timed path comes to rest: its ends, every stance that ends a transition (the next
+// path starts there with other contacts) and every change of the holding set.
+std::vector<bool> rest_waypoints(const std::vector<PlanWaypoint>& waypoints, bool through_nodes) {
+  std::vector<bool> rest(waypoints.size(), !through_nodes);
+  for (size_t i = 0; i < waypoints.size(); ++i) {
+    const bool end = i == 0 || i + 1 == waypoints.size();
+    const bool change = !end && (waypoints[i + 1].phase != waypoints[i].phase ||
+                                 waypoints[i + 1].contact_set != waypoints[i].contact_set ||
+                                 waypoints[i - 1].contact_set != waypoints[i].contact_set);
+    rest[i] = rest[i] || end || change;
+  }
+  return rest;
 }
 
 }  // namespace
@@ -437,20 +526,32 @@ SequencePlan plan_all_transitions(const Model& model, CollisionChecker* checker,
     points.push_back(p);
     plan.waypoints.push_back(w);
   }
-  // ----- timing: minimum jerk in [y, F] within the limits (Sec. VI)
+  // ----- timing: minimum jerk in [y, F] within the limits (Sec. VI), through the path's nodes
   PathLayout layout;
   layout.euclidean(3).rotation().euclidean(model.nq()).euclidean(f_size);
   const int nv = layout.velocity_size();
-  Eigen::VectorXd vmax(nv), amax(nv);
-  vmax << Eigen::Vector3d::Constant(options.com_velocity), Eigen::Vector3d::Constant(options.hip_velocity),
-      Eigen::VectorXd::Constant(model.nq(), options.joint_velocity),
+  PathLimits limits;
+  limits.max_velocity.resize(nv), limits.max_acceleration.resize(nv);
+  limits.max_velocity << Eigen::Vector3d::Constant(options.com_velocity),
+      Eigen::Vector3d::Constant(options.hip_velocity), Eigen::VectorXd::Constant(model.nq(), options.joint_velocity),
       Eigen::VectorXd::Constant(f_size, options.force_rate);
-  amax << Eigen::Vector3d::Constant(options.com_acceleration), Eigen::Vector3d::Constant(options.hip_acceleration),
+  limits.max_acceleration << Eigen::Vector3d::Constant(options.com_acceleration),
+      Eigen::Vector3d::Constant(options.hip_acceleration),
       Eigen::VectorXd::Constant(model.nq(), options.joint_acceleration),
       Eigen::VectorXd::Constant(f_size, options.force_acceleration);
-  const MinimumJerkPath timing(layout, points, vmax, amax, options.time_scale,
-                               single_support_durations(model, sequence, plan.waypoints, options));
-  for (size_t i = 0; i < plan.waypoints.size(); ++i) plan.waypoints[i].time = timing.waypoint_times()[i];
+  limits.time_scale = options.time_scale;
+  limits.segment_bounds = single_support_bounds(model, sequence, plan.waypoints, options, nv);
+  add_touchdown_bounds(model, sequence, plan.waypoints, options, nv, limits.segment_bounds);
+  const MinimumJerkPath timing =
+      MinimumJerkPath::through(layout, points, rest_waypoints(plan.waypoints, options.through_nodes), limits);
+  for (size_t i = 0; i < plan.waypoints.size(); ++i) {
+    PlanWaypoint& w = plan.waypoints[i];
+    const Eigen::VectorXd& v = timing.velocities()[i];
+    w.time = timing.waypoint_times()[i];
+    w.com_velocity = v.head<3>();
+    w.hip_angular_velocity = w.y.base_rotation * v.segment<3>(3);  // world axes
+    w.joint_velocity = v.segment(6, model.nq());
+  }
   plan.duration = timing.duration();
   plan.ok = true;
   return plan;

@@ -35,6 +35,10 @@ whole_body_plan_t to_msg(const Model& model, const SequencePlan& plan) {
     o.num_joints = model.nq();
     o.joint_position.assign(w.y.q.data(), w.y.q.data() + w.y.q.size());
     o.joint_velocity.assign(static_cast<size_t>(model.nq()), 0.0);
+    for (int k = 0; k < 3; ++k)
+      o.com_velocity[k] = w.com_velocity[k], o.hip_angular_velocity[k] = w.hip_angular_velocity[k];
+    if (w.joint_velocity.size() == model.nq())
+      o.joint_velocity.assign(w.joint_velocity.data(), w.joint_velocity.data() + w.joint_velocity.size());
     for (const auto& F : w.wrenches) o.wrenches.push_back(to_wrench(F));
     o.num_wrenches = static_cast<int32_t>(o.wrenches.size());
     forward_kinematics(model, data, w.config);
@@ -92,7 +96,13 @@ DecodedPlan to_plan(const Model& model, const whole_body_plan_t& m) {
             .normalized()
             .toRotationMatrix();
     o.y.q = Eigen::VectorXd::Zero(model.nq());
-    for (int j = 0; j < w.num_joints; ++j) o.y.q[index[static_cast<size_t>(j)]] = w.joint_position[j];
+    o.joint_velocity = Eigen::VectorXd::Zero(model.nq());
+    for (int j = 0; j < w.num_joints; ++j) {
+      o.y.q[index[static_cast<size_t>(j)]] = w.joint_position[j];
+      o.joint_velocity[index[static_cast<size_t>(j)]] = w.joint_velocity[j];
+    }
+    o.com_velocity = Vec3(w.com_velocity[0], w.com_velocity[1], w.com_velocity[2]);
+    o.hip_angular_velocity = Vec3(w.hip_angular_velocity[0], w.hip_angular_velocity[1], w.hip_angular_velocity[2]);
     o.config = from_com_configuration(model, data, o.y);
     for (size_t c = 0; c < set.size(); ++c) {
       const Eigen::Matrix<double, 6, 1> F = to_vector(w.wrenches[c]);

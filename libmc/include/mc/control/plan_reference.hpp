@@ -1,7 +1,9 @@
 // The controller's reference along a timed whole-body plan (Sec. VI): between consecutive
-// waypoints every coordinate of [y, F] follows the minimum-jerk profile
-//   s(tau) = 10 tau^3 - 15 tau^4 + 6 tau^5,  tau = (t - t_i) / (t_i+1 - t_i)
-// (the hip orientation along the geodesic), which is how the planner timed them.
+// waypoints y = (x_c, R_b, q) follows the minimum-jerk quintic through both waypoints with the
+// plan's velocities there (MinimumJerkPath, as the planner timed it; rest to rest where they are
+// zero), the free end effectors' poses the same through their waypoint poses; the contact
+// wrenches and loads blend with s(tau) = 10 tau^3 - 15 tau^4 + 6 tau^5,
+// tau = (t - t_i) / (t_i+1 - t_i).
 //
 // Roles: during the segment into waypoint i+1 the balancing set is the set of the phase of
 // i+1; a contact present at only one end of the segment has its load ramped (s in, 1 - s out)
@@ -12,6 +14,7 @@
 #pragma once
 
 #include <map>
+#include <memory>
 
 #include "mc/control/balance_controller.hpp"
 #include "mc/plan/sequence_planner.hpp"
@@ -42,8 +45,10 @@ class PlanReference {
  private:
   const Model& model_;
   SequencePlan plan_;
-  std::vector<std::string> end_effectors_;  // every end effector of the sequence
-  std::vector<std::vector<Pose>> ee_pose_;  // per waypoint, per end effector
+  std::vector<std::string> end_effectors_;          // every end effector of the sequence
+  std::shared_ptr<const MinimumJerkPath> y_path_;   // [x_c, R_b, q] through the waypoints
+  std::shared_ptr<const MinimumJerkPath> ee_path_;  // per end effector [p, R], world
+  PathSample y_sample_, ee_sample_;                 // sized once: sample() allocates nothing
   double contact_hold_ = 0.3;
   Sample sample_;
   // sample() allocates nothing: the balancing contacts of each contact set are built once, and

@@ -46,6 +46,9 @@ struct SequencePlanOptions {
   double joint_velocity = 0.5, joint_acceleration = 2.0;
   double force_rate = 300, force_acceleration = 1500;
   double time_scale = 1.0;
+  // The motion goes through the path's nodes, coming to rest only at stances that end a
+  // transition and where the holding set changes; false: at rest at every node (slower).
+  bool through_nodes = true;
   // Every stance and path node keeps each sole's centre of pressure this far inside its
   // rectangle (x, y) [m], so that a controller can hold it; the plan reports the contacts as
   // given, whose wrenches then satisfy the full rectangles with that margin to spare.
@@ -65,13 +68,19 @@ struct SequencePlanOptions {
   // controller can shift load between them, and the plans keep the full limits.
   double single_support_torque_scale = 0.8;
   // On a single sole the CoM's horizontal acceleration a moves the centre of pressure by h a / g
-  // (the linear inverted pendulum, h the CoM's height above the sole): segments held by one sole
-  // are slowed until that shift stays within this share of cop_margin, per axis of the sole. The
+  // (the linear inverted pendulum, h the CoM's height above the sole), and the rate of the angular
+  // momentum about the CoM by Ldot / (m g): segments held by one sole are slowed until that shift
+  // stays within this share of cop_margin, per axis of the sole. The
   // quasi-static plan is otherwise not followable on one foot: the CoP the motion needs runs
   // past the sole's edge (the controller's residual of eq. (26) on every lift). Of TORO's 25 mm
   // lateral margin the controller keeps 10 mm (BalanceGains::cop_margin); the quarter leaves
   // 9 mm for its hip compliance and the swing leg's momentum (at 0.5 the CoP reached the edge).
   double single_support_cop_share = 0.25;
+  // A sole touching down approaches its placement, within touchdown_distance of it [m] along the
+  // surface's normal, at most at touchdown_speed [m/s]: the controller's swing sole runs a few mm
+  // ahead of its reference, and one coming down at 34 mm/s touched 0.3 s before the plan loaded
+  // it (residual of eq. (26) 2.8 N on the flat walk). 0: no limit.
+  double touchdown_distance = 0.01, touchdown_speed = 0.02;
   // A foot moving between placements goes through two stances with its sole this far above the
   // higher of them [m], over the old placement, then over the new (lift-then-step); 0: none.
   double swing_clearance = 0.05;
@@ -85,6 +94,9 @@ struct PlanWaypoint {
   int phase = 0;        // index of the path (transition) it belongs to
   ComConfiguration y;
   Configuration config;
+  // the motion's velocity here: ydot (hip angular velocity in world axes); zero at rest
+  Vec3 com_velocity = Vec3::Zero(), hip_angular_velocity = Vec3::Zero();
+  Eigen::VectorXd joint_velocity;         // nq, or empty: zero
   std::vector<Eigen::VectorXd> wrenches;  // per contact of sequence[contact_set], same order, contact frames
 };
 
