@@ -154,7 +154,7 @@ PlanTask make_plan_task(const Model& model, const CollisionChecker& checker, con
     for (const bool left : {true, false}) {
       const std::string& frame = left ? options.left_frame : options.right_frame;
       const Pose X = frame_pose(model, data, model.frame(frame));
-      initial.push_back(foot(frame, left ? "L1" : "R1", yaw_pose(X.p, std::atan2(X.R(1, 0), X.R(0, 0))), options));
+      initial.push_back(foot(frame, left ? "L1" : "R1", yaw_pose(X.p, yaw_of(X)), options));
     }
     std::vector<Contact> footsteps, hands;
     int count[2] = {1, 1};
@@ -200,14 +200,7 @@ PlanTask make_plan_task(const Model& model, const CollisionChecker& checker, con
       if (const std::string err = task_hands(task, path, scene, hands); !err.empty()) return out.error = err, out;
     }
     out.sequence = build_contact_sequence(initial, footsteps, hands, options.sequence);
-    // A plan from footsteps ends on the feet alone, so that the next plan, which starts from the
-    // feet where they are, finds no hand still holding on.
-    if (request.mode == contact_plan_request_t::FROM_FOOTSTEPS) {
-      ContactSet feet;
-      for (const Contact& c : out.sequence.back())
-        if (c.type == Contact::Type::kUnilateral) feet.push_back(c);
-      if (feet.size() < out.sequence.back().size()) out.sequence.push_back(feet);
-    }
+    if (request.mode == contact_plan_request_t::FROM_FOOTSTEPS) end_on_the_feet(out.sequence);
   }
   if (const std::string err = check_sequence(out.sequence); !err.empty())
     return out.error = "invalid sequence: " + err, out;

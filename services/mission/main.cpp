@@ -65,10 +65,6 @@ mc::rt::ConfigSchema schema() {
   return s;
 }
 
-double yaw_of(const mc::Mat3& R) {
-  return std::atan2(R(1, 0), R(0, 0));
-}
-
 double angle_between(double a, double b) {
   return std::fabs(std::remainder(a - b, 2 * M_PI));
 }
@@ -232,7 +228,7 @@ struct Mission {
     const double yaw_tol = goal.goal_yaw_tolerance > 0 ? goal.goal_yaw_tolerance : yaw_tolerance;
     const double yaw = std::atan2(l.R(1, 0) + r.R(1, 0), l.R(0, 0) + r.R(0, 0));
     if (status.distance_to_goal <= tol && std::fabs(mid.z() - g.p.z()) <= tol &&
-        angle_between(yaw, yaw_of(g.R)) <= yaw_tol) {
+        angle_between(yaw, mc::yaw_of(g)) <= yaw_tol) {
       char buf[128];
       std::snprintf(buf, sizeof(buf), "reached: the stance is %.3f m from the goal after %d segments, %d steps",
                     status.distance_to_goal, status.segment, status.steps_taken);

@@ -103,7 +103,7 @@ struct ClosedLoop {
       Contact c = sole_contact(ee, label);
       const Pose X = frame_pose(model, d, model.frame(ee));
       c.pose.p = X.p;
-      c.pose.R = Eigen::AngleAxisd(std::atan2(X.R(1, 0), X.R(0, 0)), Vec3::UnitZ()).toRotationMatrix();
+      c.pose.R = Eigen::AngleAxisd(yaw_of(X), Vec3::UnitZ()).toRotationMatrix();
       out.push_back(c);
     }
     return out;

@@ -58,7 +58,7 @@ TEST(PlanUnderLoadUdp, TheFirstStepInRealTimeWithSixBusyThreads) {
   mc::ContactSet feet;
   for (const auto& [ee, label] : {std::pair<const char*, const char*>{"l_sole", "L1"}, {"r_sole", "R1"}}) {
     const mc::Pose X = mc::frame_pose(model, d, model.frame(ee));
-    feet.push_back(mc::testing::foot_contact(ee, label, X.p, std::atan2(X.R(1, 0), X.R(0, 0))));
+    feet.push_back(mc::testing::foot_contact(ee, label, X.p, mc::yaw_of(X)));
   }
   const mc::Contact l2 = mc::testing::foot_contact("l_sole", "L2", mc::Vec3(0.36, feet[0].pose.p.y(), 0.05));
   mc::CollisionChecker checker(model, mc::testing::stairs_obstacles(), mc::Configuration::neutral(model));

@@ -11,14 +11,10 @@ namespace mc {
 
 namespace {
 
-double heading(const Mat3& R) {
-  return std::atan2(R(1, 0), R(0, 0));
-}
-
 // The soles' midpoint and mean heading of a stance.
 void stance_frame(const Pose& left, const Pose& right, Vec3& mid, double& yaw) {
   mid = 0.5 * (left.p + right.p);
-  const double a = heading(left.R), b = heading(right.R);
+  const double a = yaw_of(left), b = yaw_of(right);
   yaw = a + 0.5 * std::remainder(b - a, 2 * M_PI);
 }
 
@@ -94,7 +90,7 @@ TerrainProblem terrain_problem(const Model& model, const TerrainCase& t, const s
   for (const bool left : {true, false}) {
     const std::string& frame = left ? o.left_sole : o.right_sole;
     Pose X = frame_pose(model, data, model.frame(frame));
-    X.R = Eigen::AngleAxisd(heading(X.R), Vec3::UnitZ()).toRotationMatrix();
+    X.R = Eigen::AngleAxisd(yaw_of(X), Vec3::UnitZ()).toRotationMatrix();
     out.initial.push_back(sole_contact(frame, left ? "L1" : "R1", X, o));
   }
   int count[2] = {1, 1};
@@ -112,11 +108,7 @@ TerrainProblem terrain_problem(const Model& model, const TerrainCase& t, const s
     }
   }
   out.sequence = build_contact_sequence(out.initial, out.footsteps, out.hands, o.sequence);
-  // It ends on the feet alone, as a plan of contact_planner from footsteps does.
-  ContactSet feet;
-  for (const Contact& c : out.sequence.back())
-    if (c.type == Contact::Type::kUnilateral) feet.push_back(c);
-  if (feet.size() < out.sequence.back().size()) out.sequence.push_back(feet);
+  end_on_the_feet(out.sequence);  // as a plan of contact_planner from footsteps does
   if (const std::string err = check_sequence(out.sequence); !err.empty()) out.error = "invalid sequence: " + err;
   return out;
 }

@@ -59,6 +59,14 @@ std::string check_sequence(const ContactSequence& sequence) {
   return "";
 }
 
+void end_on_the_feet(ContactSequence& sequence) {
+  if (sequence.empty()) return;
+  ContactSet feet;
+  for (const Contact& c : sequence.back())
+    if (c.type == Contact::Type::kUnilateral) feet.push_back(c);
+  if (feet.size() < sequence.back().size()) sequence.push_back(feet);
+}
+
 ContactSequence build_contact_sequence(const ContactSet& initial, const std::vector<Contact>& footsteps,
                                        const std::vector<Contact>& hands, const SequenceOptions& options) {
   ContactSequence seq{initial};

@@ -58,10 +58,6 @@ const char* to_string(FootstepStatus s) {
   return "?";
 }
 
-double yaw_of(const Pose& sole) {
-  return std::atan2(sole.R(1, 0), sole.R(0, 0));
-}
-
 StepCandidate relative_step(const Pose& stance, const Pose& swing, Foot swing_foot) {
   const double yaw = yaw_of(stance), c = std::cos(yaw), s = std::sin(yaw);
   const Vec3 d = swing.p - stance.p;

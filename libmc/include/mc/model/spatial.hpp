@@ -3,6 +3,7 @@
 
 #include <Eigen/Core>
 #include <Eigen/Geometry>
+#include <cmath>
 
 namespace mc {
 
@@ -21,6 +22,11 @@ struct Pose {
   Pose inverse() const { return {R.transpose(), -(R.transpose() * p)}; }
   static Pose identity() { return {}; }
 };
+
+// The yaw of a frame: the heading of its x axis about world z.
+inline double yaw_of(const Pose& X) {
+  return std::atan2(X.R(1, 0), X.R(0, 0));
+}
 
 // [v]x: skew(v) * w == v.cross(w).
 inline Mat3 skew(const Vec3& v) {

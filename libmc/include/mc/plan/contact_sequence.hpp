@@ -38,6 +38,11 @@ struct SequenceOptions {
 ContactSequence build_contact_sequence(const ContactSet& initial, const std::vector<Contact>& footsteps,
                                        const std::vector<Contact>& hands, const SequenceOptions& options = {});
 
+// Appends the feet of the last set alone when a hand still holds on there: a plan from
+// footsteps ends so, and the next plan, which starts from the feet where they are, finds no hand
+// holding.
+void end_on_the_feet(ContactSequence& sequence);
+
 // Hand candidates on a rail's axis from `a` to `b` (any direction and inclination): every
 // `spacing` from `end_margin` after `a` to `end_margin` before `b`, bilateral contacts of `hand`
 // labelled H<first_label>, H<first_label + 1>, ... Empty when the rail is shorter than twice

@@ -97,7 +97,4 @@ class FootstepSearch {
   FootstepSearchParams params_;
 };
 
-// The yaw of a sole frame (the heading of its x axis).
-double yaw_of(const Pose& sole);
-
 }  // namespace mc
