@@ -33,7 +33,7 @@ void run(const char* name, const std::string& scene, const mc::ContactSequence& 
     times.push_back(plan.planning_time);
     ok += plan.ok;
     if (plan.ok) motions.push_back(plan.duration);
-    if (seed == 1 && plan.ok) {  // the same path (same seed) at rest at every node, as before issue 15
+    if (seed == 1 && plan.ok) {  // the same path (same seed) at rest at every node, under the same bounds
       o.through_nodes = false;
       const mc::SequencePlan stops = mc::plan_sequence(m, &checker, seq, mc::testing::crouched_start(m), o);
       if (stops.ok && stops.waypoints.size() == plan.waypoints.size()) {
