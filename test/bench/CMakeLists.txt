@@ -84,6 +84,15 @@ target_compile_definitions(bench_plan_family PRIVATE MC_CONFIG_DIR="${MC_CONFIG_
 mc_benchmark(lines env MC_PLAN_FAMILY_CASES=3 $<TARGET_FILE:bench_plan_family> ${MC_CONFIG_DIR}/robots/toro/toro.urdf
   ${MC_CONFIG_DIR}/robots/toro/capability.yaml ${MC_CONFIG_DIR}/robots/toro/capability_map.txt)
 
+add_executable(bench_climb_family bench_climb_family.cpp)
+target_link_libraries(bench_climb_family PRIVATE mc_families mc_control mc_sim mc_model mc_model_file mc_capability_config)
+target_include_directories(bench_climb_family PRIVATE ${PROJECT_SOURCE_DIR}/test/control ${PROJECT_SOURCE_DIR}/test/support
+  ${PROJECT_SOURCE_DIR}/test/libmc)
+target_compile_definitions(bench_climb_family PRIVATE MC_CONFIG_DIR="${MC_CONFIG_DIR}")
+# 2 cases per family within the bench's time; MC_CLIMB_FAMILY_CASES for more
+mc_benchmark(lines env MC_CLIMB_FAMILY_CASES=2 $<TARGET_FILE:bench_climb_family> ${MC_CONFIG_DIR}/robots/toro/toro.urdf
+  ${MC_CONFIG_DIR}/robots/toro/capability.yaml ${MC_CONFIG_DIR}/robots/toro/capability_map.txt)
+
 # the largest packet loss the balancing robot survives, over two network namespaces (root)
 mc_benchmark(lines env MC_ROOT=${PROJECT_SOURCE_DIR} MC_BUILD_DIR=${PROJECT_BINARY_DIR}
   MC_TEST_LOSS_NETNS=$<TARGET_FILE:test_loss_netns> bash ${CMAKE_CURRENT_SOURCE_DIR}/loss_survived.sh)

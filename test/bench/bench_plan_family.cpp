@@ -78,18 +78,11 @@ int main(int argc, char** argv) {
           return 1;
         }
         const auto t0 = std::chrono::steady_clock::now();
-        mc::FootstepGoal goal;
-        goal.stance = t.goal;
-        goal.max_expansions = 20000;  // step_planner.yaml's budget, no wall-clock limit: as the service plans
-        goal.time_limit = 600;
-        const mc::FootstepPlan steps =
-            search.plan(mc::testing::support_index(t.surfaces, params), t.start_left, t.start_right, goal);
+        const mc::FootstepPlan steps = mc::testing::case_footsteps(search, params, t);
         const std::string what = family + " seed " + std::to_string(seed) + " (" + t.description + ")";
         if (steps.status != mc::FootstepStatus::kOk) {
           times.push_back(seconds_since(t0));
-          // a proof, not a budget spent: no chain of surfaces within a step, or every reachable
-          // stance of the step set searched
-          if (steps.status == mc::FootstepStatus::kNoPath && steps.message.rfind("no path within", 0) != 0) {
+          if (mc::testing::shows_no_path(steps)) {
             ++infeasible;
             std::printf("INFEASIBLE %s: %s\n", what.c_str(), steps.message.c_str());
           } else {

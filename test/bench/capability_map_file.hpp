@@ -11,6 +11,7 @@
 #include "capability_config.hpp"
 #include "mc/steps/capability_map.hpp"
 #include "mc/steps/footstep_search.hpp"
+#include "mc/steps/terrain_family.hpp"
 #include "model_file.hpp"
 
 namespace mc::testing {
@@ -45,6 +46,22 @@ inline SupportIndex support_index(const std::vector<StepSurface>& surfaces, cons
   SupportIndex index(surfaces, p.max_tilt, 0.1, 1.0, 0.015);
   index.set_shin_clearance(0.04, 0.09);
   return index;
+}
+
+// The footsteps of a terrain case, as step_planner plans them: its budget of 20 000 expansions
+// and no wall-clock limit (a plan is a function of its inputs).
+inline FootstepPlan case_footsteps(const FootstepSearch& search, const FootstepSearchParams& p, const TerrainCase& t) {
+  FootstepGoal goal;
+  goal.stance = t.goal;
+  goal.max_expansions = 20000;
+  goal.time_limit = 600;
+  return search.plan(support_index(t.surfaces, p), t.start_left, t.start_right, goal);
+}
+
+// Whether a failed footstep plan proves the case has no path (no chain of surfaces within a step,
+// or every stance its step set reaches searched), rather than a spent budget.
+inline bool shows_no_path(const FootstepPlan& plan) {
+  return plan.status == FootstepStatus::kNoPath && plan.message.rfind("no path within", 0) != 0;
 }
 
 }  // namespace mc::testing
