@@ -12,7 +12,8 @@
 // Every case is printed with its drawn parameters and, when it fails, the reason.
 // Usage: bench_climb_family URDF CAPABILITY_YAML CAPABILITY_MAP
 // Environment: MC_CLIMB_FAMILY_CASES (default 10 per family), MC_CLIMB_FAMILY (one family),
-// MC_CLIMB_FAMILY_SEED (one seed), MC_CLIMB_FAMILY_AT_REST (plans at rest at every node, to compare).
+// MC_CLIMB_FAMILY_SEED (one seed), MC_BENCH_VERBOSE (each case's contact sets), MC_CLIMB_FAMILY_AT_REST (plans at rest
+// at every node, to compare), MC_CLIMB_FAMILY_NO_HANDS (the feet alone).
 #include <algorithm>
 #include <cstdio>
 #include <cstdlib>
@@ -82,7 +83,8 @@ int main(int argc, char** argv) {
     const mc::FootstepSearch search(map.steps(), params);
     const mc::TerrainRanges ranges = mc::planner_terrain_ranges();
     const mc::ComConfiguration standing = mc::testing::crouched_start(model);
-    const mc::TerrainProblemOptions options;
+    mc::TerrainProblemOptions options;
+    options.sequence.use_hands = std::getenv("MC_CLIMB_FAMILY_NO_HANDS") == nullptr;
     const int cases = env_int("MC_CLIMB_FAMILY_CASES", 10), only_seed = env_int("MC_CLIMB_FAMILY_SEED", 0);
     const char* only_family = std::getenv("MC_CLIMB_FAMILY");
 
@@ -122,6 +124,13 @@ int main(int argc, char** argv) {
         }
         ++planned;
         motions.push_back(plan.duration);
+        if (std::getenv("MC_BENCH_VERBOSE"))
+          for (size_t k = 0; k < problem.sequence.size(); ++k) {
+            std::printf("  set %zu:", k);
+            for (const mc::Contact& c : problem.sequence[k])
+              std::printf(" %s (%.3f, %.3f, %.3f)", c.label.c_str(), c.pose.p.x(), c.pose.p.y(), c.pose.p.z());
+            std::printf("\n");
+          }
         const auto r = loop.follow(plan);
         const mc::Contact* left = last_of(problem, options.left_sole);
         const mc::Contact* right = last_of(problem, options.right_sole);

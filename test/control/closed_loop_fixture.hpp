@@ -38,7 +38,17 @@ struct ClosedLoop {
   SimWorld sim;
   BalanceController controller;
   BalanceReference reference;
-  double fell_height = 0.5;  // [m] the pelvis below this: fallen
+  double fell_height = 0.5;  // [m] the pelvis less than this above the lower sole: fallen
+
+  // Whether the robot has fallen: its pelvis near its soles (standing it is 0.85 m above them),
+  // measured from the soles so that a robot at the foot of a descent has not.
+  bool fallen(const Configuration& config) {
+    Data d(model);
+    forward_kinematics(model, d, config);
+    const double lower =
+        std::min(frame_pose(model, d, model.frame("l_sole")).p.z(), frame_pose(model, d, model.frame("r_sole")).p.z());
+    return config.base_position.z() - lower < fell_height;
+  }
 
   explicit ClosedLoop(const std::string& scene_name)
       : ClosedLoop(load_scene(std::string(MC_CONFIG_DIR) + "/scenes/" + scene_name + ".yaml")) {}
@@ -154,7 +164,7 @@ struct ClosedLoop {
         r.failure = "controller: " + out.message;
       sim.set_joint_torques(out.tau);
       sim.step();
-      if (st.config.base_position.z() < fell_height) {
+      if (fallen(st.config)) {
         r.fell = true;
         break;
       }
@@ -173,7 +183,7 @@ struct ClosedLoop {
       const BalanceOutput& out = controller.compute(s.config, s.nu, reference);
       sim.set_joint_torques(out.tau);
       sim.step();
-      if (s.config.base_position.z() < fell_height) return false;
+      if (fallen(s.config)) return false;
     }
     return true;
   }

@@ -34,7 +34,7 @@ struct SupervisedLoop {
   bool run(int ticks) {
     for (int i = 0; i < ticks; ++i) {
       tick();
-      if (loop.sim.state().config.base_position.z() < loop.fell_height) return false;
+      if (loop.fallen(loop.sim.state().config)) return false;
     }
     return true;
   }
