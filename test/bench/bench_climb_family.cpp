@@ -21,19 +21,14 @@
 #include <vector>
 
 #include "bench_stats.hpp"
-#include "capability_map_file.hpp"
 #include "closed_loop_fixture.hpp"
+#include "family_bench.hpp"
 #include "mc/families/terrain_problem.hpp"
 #include "mc/model/urdf_loader.hpp"
 #include "mc/plan/sequence_planner.hpp"
 #include "stairs_fixture.hpp"
 
 namespace {
-
-int env_int(const char* name, int fallback) {
-  const char* v = std::getenv(name);
-  return v ? std::atoi(v) : fallback;
-}
 
 // The simulated world of a problem: its solids and rails (graspable), the robot at its start.
 mc::Scene scene_of(const mc::Model& model, const mc::TerrainProblem& p, double friction) {
@@ -76,16 +71,12 @@ int main(int argc, char** argv) {
   }
   const std::string urdf = argv[1];
   try {
-    const mc::Model model = mc::load_urdf_file(urdf);
-    const mc::CapabilityConfig cfg = mc::load_capability_config(argv[2]);
-    const mc::CapabilityMap map = mc::testing::load_or_build_capability_map(model, urdf, cfg, argv[3]);
-    const mc::FootstepSearchParams params = mc::testing::search_params();
-    const mc::FootstepSearch search(map.steps(), params);
-    const mc::TerrainRanges ranges = mc::planner_terrain_ranges();
-    const mc::ComConfiguration standing = mc::testing::crouched_start(model);
+    const mc::testing::FamilyBench bench(urdf, argv[2], argv[3]);
+    const mc::Model& model = bench.model;
     mc::TerrainProblemOptions options;
     options.sequence.use_hands = std::getenv("MC_CLIMB_FAMILY_NO_HANDS") == nullptr;
-    const int cases = env_int("MC_CLIMB_FAMILY_CASES", 10), only_seed = env_int("MC_CLIMB_FAMILY_SEED", 0);
+    const int cases = mc::testing::env_int("MC_CLIMB_FAMILY_CASES", 10),
+              only_seed = mc::testing::env_int("MC_CLIMB_FAMILY_SEED", 0);
     const char* only_family = std::getenv("MC_CLIMB_FAMILY");
 
     for (const std::string& family : mc::terrain_families()) {
@@ -95,14 +86,14 @@ int main(int argc, char** argv) {
       std::vector<double> motions;
       for (int seed = 1; seed <= cases; ++seed) {
         if (only_seed && seed != only_seed) continue;
-        const mc::TerrainCase t = mc::make_terrain(family, static_cast<uint64_t>(seed), ranges);
+        const mc::TerrainCase t = mc::make_terrain(family, static_cast<uint64_t>(seed), bench.ranges);
         const std::string what = family + " seed " + std::to_string(seed) + " (" + t.description + ")";
-        const mc::FootstepPlan steps = mc::testing::case_footsteps(search, params, t);
+        const mc::FootstepPlan steps = mc::testing::case_footsteps(bench.search, bench.params, t);
         if (steps.status != mc::FootstepStatus::kOk) {
           std::printf("NOT PLANNED %s: footsteps: %s\n", what.c_str(), steps.message.c_str());
           continue;
         }
-        const mc::TerrainProblem problem = mc::terrain_problem(model, t, steps.steps, standing, options);
+        const mc::TerrainProblem problem = mc::terrain_problem(model, t, steps.steps, bench.standing, options);
         if (!problem.error.empty()) {
           std::printf("NOT PLANNED %s: %s\n", what.c_str(), problem.error.c_str());
           continue;

@@ -25,7 +25,7 @@
 #include <vector>
 
 #include "bench_stats.hpp"
-#include "capability_map_file.hpp"
+#include "family_bench.hpp"
 #include "mc/families/terrain_problem.hpp"
 #include "mc/model/urdf_loader.hpp"
 #include "mc/plan/sequence_planner.hpp"
@@ -34,11 +34,6 @@
 namespace {
 
 using mc::testing::median;
-
-int env_int(const char* name, int fallback) {
-  const char* v = std::getenv(name);
-  return v ? std::atoi(v) : fallback;
-}
 
 double seconds_since(std::chrono::steady_clock::time_point t0) {
   return std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
@@ -53,14 +48,10 @@ int main(int argc, char** argv) {
   }
   const std::string urdf = argv[1];
   try {
-    const mc::Model model = mc::load_urdf_file(urdf);
-    const mc::CapabilityConfig cfg = mc::load_capability_config(argv[2]);
-    const mc::CapabilityMap map = mc::testing::load_or_build_capability_map(model, urdf, cfg, argv[3]);
-    const mc::FootstepSearchParams params = mc::testing::search_params();
-    const mc::FootstepSearch search(map.steps(), params);
-    const mc::TerrainRanges ranges = mc::planner_terrain_ranges();
-    const mc::ComConfiguration standing = mc::testing::crouched_start(model);
-    const int cases = env_int("MC_PLAN_FAMILY_CASES", 10), only_seed = env_int("MC_PLAN_FAMILY_SEED", 0);
+    const mc::testing::FamilyBench bench(urdf, argv[2], argv[3]);
+    const mc::Model& model = bench.model;
+    const int cases = mc::testing::env_int("MC_PLAN_FAMILY_CASES", 10),
+              only_seed = mc::testing::env_int("MC_PLAN_FAMILY_SEED", 0);
     const char* only_family = std::getenv("MC_PLAN_FAMILY");
     const bool verbose = std::getenv("MC_BENCH_VERBOSE") != nullptr;
 
@@ -71,14 +62,14 @@ int main(int argc, char** argv) {
       for (int seed = 1; seed <= cases; ++seed) {
         if (only_seed && seed != only_seed) continue;
         ++tried;
-        const mc::TerrainCase t = mc::make_terrain(family, static_cast<uint64_t>(seed), ranges);
+        const mc::TerrainCase t = mc::make_terrain(family, static_cast<uint64_t>(seed), bench.ranges);
         const mc::Vec3 mid = 0.5 * (t.start_left.p + t.start_right.p);
         if ((t.goal.p - mid).norm() < 1.0) {  // a start at its goal measures nothing
           std::fprintf(stderr, "bench_plan_family: %s seed %d starts within 1 m of its goal\n", family.c_str(), seed);
           return 1;
         }
         const auto t0 = std::chrono::steady_clock::now();
-        const mc::FootstepPlan steps = mc::testing::case_footsteps(search, params, t);
+        const mc::FootstepPlan steps = mc::testing::case_footsteps(bench.search, bench.params, t);
         const std::string what = family + " seed " + std::to_string(seed) + " (" + t.description + ")";
         if (steps.status != mc::FootstepStatus::kOk) {
           times.push_back(seconds_since(t0));
@@ -92,7 +83,7 @@ int main(int argc, char** argv) {
           continue;
         }
         const mc::TerrainProblem problem =
-            mc::terrain_problem(model, t, steps.steps, standing, mc::TerrainProblemOptions{});
+            mc::terrain_problem(model, t, steps.steps, bench.standing, mc::TerrainProblemOptions{});
         if (!problem.error.empty()) {
           times.push_back(seconds_since(t0));
           std::printf("FAILED %s: %s\n", what.c_str(), problem.error.c_str());
