@@ -1,9 +1,12 @@
 // Whole multi-contact plans (Sec. V-D) for the paper's three 0.05 m steps with the handrail and
 // for building stairs with 0.15 m risers, over 20 seeds each. BENCH: mean and worst planning
-// time, success rate, the motion's duration (and, for seed 1, the same path at rest at every node).
+// time, success rate, the motion's duration (median over the seeds; for seed 1 also the same path
+// at rest at every node, and the seconds of motion each limit sets: motion_bound_by_<limit>).
 #include <algorithm>
+#include <cctype>
 #include <cstdio>
 #include <cstdlib>
+#include <string>
 
 #include "bench_stats.hpp"
 #include "mc/plan/sequence_planner.hpp"
@@ -41,6 +44,12 @@ void run(const char* name, const std::string& scene, const mc::ContactSequence& 
         std::printf("BENCH plan_%s_motion_at_rest_every_node %.1f s\n", name, stops.duration);
         std::printf("BENCH plan_%s_motion_speedup %.2f x\n", name, stops.duration / plan.duration);
       }
+      for (const auto& [limit, seconds] : plan.motion_bound_by) {  // what sets the duration
+        std::string key = limit;
+        std::replace_if(
+            key.begin(), key.end(), [](char c) { return !std::isalnum(static_cast<unsigned char>(c)); }, '_');
+        std::printf("BENCH plan_%s_motion_bound_by_%s %.1f s\n", name, key.c_str(), seconds);
+      }
     }
     if (!plan.ok && std::getenv("MC_BENCH_VERBOSE"))
       std::fprintf(stderr, "%s seed %d: %s\n", name, seed, plan.message.c_str());
@@ -77,7 +86,7 @@ void run(const char* name, const std::string& scene, const mc::ContactSequence& 
   std::printf("BENCH plan_%s_time_max %.3f s\n", name, *std::max_element(times.begin(), times.end()));
   std::printf("BENCH plan_%s_success %.0f %%\n", name, 100.0 * ok / seeds);
   std::printf("BENCH plan_%s_contact_sets %zu 1\n", name, seq.size());
-  if (!motions.empty()) std::printf("BENCH plan_%s_motion_median %.1f s\n", name, mc::testing::median(motions));
+  if (!motions.empty()) std::printf("BENCH plan_%s_motion_duration %.1f s\n", name, mc::testing::median(motions));
   std::fflush(stdout);
 }
 

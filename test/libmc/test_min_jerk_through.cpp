@@ -121,9 +121,9 @@ TEST(MinJerkThrough, LimitsAndLinearBoundsHoldAndAreReached) {
   along_x(0, 0) = 1;
   for (size_t k = 25; k < 30; ++k) {
     f.limits.segment_bounds[k].push_back(
-        {PathLimits::LinearBound::Of::kVelocity, along_x, Eigen::VectorXd::Constant(1, 0.002)});
+        {PathLimits::LinearBound::Of::kVelocity, along_x, Eigen::VectorXd::Constant(1, 0.002), "x velocity"});
     f.limits.segment_bounds[k].push_back(
-        {PathLimits::LinearBound::Of::kAcceleration, along_x, Eigen::VectorXd::Constant(1, 0.004)});
+        {PathLimits::LinearBound::Of::kAcceleration, along_x, Eigen::VectorXd::Constant(1, 0.004), "x acceleration"});
   }
   const MinimumJerkPath path = MinimumJerkPath::through(f.layout, f.points, f.rest, f.limits);
   const auto& t = path.waypoint_times();
@@ -142,6 +142,11 @@ TEST(MinJerkThrough, LimitsAndLinearBoundsHoldAndAreReached) {
       }
     }
   EXPECT_GT(peak, 0.95) << "no limit is reached: the path is slower than it needs to be";
+  // the tight bounds set those segments' durations
+  const std::vector<MinimumJerkPath::Binding> binding = path.binding_limits(f.limits);
+  ASSERT_EQ(binding.size(), segments);
+  for (size_t k = 25; k < 30; ++k) EXPECT_EQ(binding[k].kind, MinimumJerkPath::Binding::Kind::kBound) << k;
+  EXPECT_NE(binding[5].kind, MinimumJerkPath::Binding::Kind::kBound);
 }
 
 // On a dense path a rest-to-rest segment peaks at 1.875 times its mean velocity; through the

@@ -146,6 +146,10 @@ TEST(SequencePlanner, MovesThroughItsNodesAndRestsAtEveryStance) {
     }
   }
   EXPECT_GT(moving, interior * 9 / 10) << "the motion stops at most of its path nodes";
+  double accounted = 0;  // every segment's duration is set by some limit
+  for (const auto& [limit, seconds] : plan.motion_bound_by) accounted += seconds;
+  EXPECT_NEAR(accounted, plan.duration, 1e-9);
+  EXPECT_GT(plan.motion_bound_by.count("touchdown speed"), 0u) << "two touchdowns, none bounded";
   SequencePlanOptions stops = o;
   stops.through_nodes = false;
   const SequencePlan slow = plan_sequence(m, &checker, seq, testing::crouched_start(m), stops);

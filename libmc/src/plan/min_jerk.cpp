@@ -305,29 +305,48 @@ void MinimumJerkPath::sample(double t, PathSample& out) const {
   sample_segment(k, T > 0 ? (t - times_[k]) / T : 1.0, false, out);
 }
 
-std::vector<double> MinimumJerkPath::limit_ratios(const PathLimits& limits) const {
+double MinimumJerkPath::segment_ratio(const PathLimits& limits, size_t k, Binding* binding) const {
   const int nv = layout_.velocity_size();
-  std::vector<double> out(deltas_.size(), 0.0);
-  for (size_t k = 0; k < deltas_.size(); ++k) {
-    const double T = times_[k + 1] - times_[k];
-    if (!limits.min_durations.empty() && limits.min_durations[k] > 0)
-      out[k] = T > 0 ? limits.min_durations[k] / T : INFINITY;
-    const Eigen::VectorXd& amax =
-        limits.segment_max_acceleration.empty() ? limits.max_acceleration : limits.segment_max_acceleration[k];
-    PathSample p;
-    for (int j = 0; j <= kLimitSamples; ++j) {
-      sample_segment(k, static_cast<double>(j) / kLimitSamples, true, p);
-      for (int i = 0; i < nv; ++i)
-        out[k] = std::max({out[k], std::fabs(p.velocity[i]) / limits.max_velocity[i],
-                           std::sqrt(std::fabs(p.acceleration[i]) / amax[i])});
-      if (!limits.segment_bounds.empty())
-        for (const auto& b : limits.segment_bounds[k])
-          for (Eigen::Index r = 0; r < b.rows.rows(); ++r)
-            out[k] = std::max(out[k], b.of == PathLimits::LinearBound::Of::kVelocity
-                                          ? std::fabs(b.rows.row(r).dot(p.velocity)) / b.bound[r]
-                                          : std::sqrt(std::fabs(b.rows.row(r).dot(p.acceleration)) / b.bound[r]));
+  double out = 0;
+  const auto take = [&](double r, Binding::Kind kind, int index) {
+    if (!(r > out)) return;
+    out = r;
+    if (binding) *binding = {kind, index};
+  };
+  const double T = times_[k + 1] - times_[k];
+  if (!limits.min_durations.empty() && limits.min_durations[k] > 0)
+    take(T > 0 ? limits.min_durations[k] / T : INFINITY, Binding::Kind::kMinDuration, -1);
+  const Eigen::VectorXd& amax =
+      limits.segment_max_acceleration.empty() ? limits.max_acceleration : limits.segment_max_acceleration[k];
+  PathSample p;
+  for (int j = 0; j <= kLimitSamples; ++j) {
+    sample_segment(k, static_cast<double>(j) / kLimitSamples, true, p);
+    for (int i = 0; i < nv; ++i) {
+      take(std::fabs(p.velocity[i]) / limits.max_velocity[i], Binding::Kind::kVelocity, i);
+      take(std::sqrt(std::fabs(p.acceleration[i]) / amax[i]), Binding::Kind::kAcceleration, i);
+    }
+    if (limits.segment_bounds.empty()) continue;
+    for (size_t b = 0; b < limits.segment_bounds[k].size(); ++b) {
+      const PathLimits::LinearBound& bound = limits.segment_bounds[k][b];
+      for (Eigen::Index r = 0; r < bound.rows.rows(); ++r)
+        take(bound.of == PathLimits::LinearBound::Of::kVelocity
+                 ? std::fabs(bound.rows.row(r).dot(p.velocity)) / bound.bound[r]
+                 : std::sqrt(std::fabs(bound.rows.row(r).dot(p.acceleration)) / bound.bound[r]),
+             Binding::Kind::kBound, static_cast<int>(b));
     }
   }
+  return out;
+}
+
+std::vector<double> MinimumJerkPath::limit_ratios(const PathLimits& limits) const {
+  std::vector<double> out(deltas_.size(), 0.0);
+  for (size_t k = 0; k < deltas_.size(); ++k) out[k] = segment_ratio(limits, k, nullptr);
+  return out;
+}
+
+std::vector<MinimumJerkPath::Binding> MinimumJerkPath::binding_limits(const PathLimits& limits) const {
+  std::vector<Binding> out(deltas_.size());
+  for (size_t k = 0; k < deltas_.size(); ++k) segment_ratio(limits, k, &out[k]);
   return out;
 }
 

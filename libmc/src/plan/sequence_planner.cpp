@@ -161,6 +161,7 @@ std::vector<std::vector<PathLimits::LinearBound>> single_support_bounds(const Mo
       PathLimits::LinearBound b;
       b.rows = (sole.R.transpose() * world).topRows(2);
       b.bound = shift;
+      b.name = "single-sole CoP shift";
       out[i - 1].push_back(std::move(b));
     }
   }
@@ -209,6 +210,7 @@ void add_touchdown_bounds(const Model& model, const ContactSequence& sequence,
         b.rows.block(0, 3, 1, 3) = normal.segment<3>(3) * R_start;
         b.rows.block(0, 6, 1, model.nq()) = normal.tail(model.nq());
         b.bound = Eigen::VectorXd::Constant(1, options.touchdown_speed);
+        b.name = "touchdown speed";
         out[i - 1].push_back(std::move(b));
       }
     }
@@ -544,6 +546,21 @@ SequencePlan plan_all_transitions(const Model& model, CollisionChecker* checker,
   add_touchdown_bounds(model, sequence, plan.waypoints, options, nv, limits.segment_bounds);
   const MinimumJerkPath timing =
       MinimumJerkPath::through(layout, points, rest_waypoints(plan.waypoints, options.through_nodes), limits);
+  // what sets the motion's duration, segment by segment
+  const std::vector<MinimumJerkPath::Binding> binding = timing.binding_limits(limits);
+  for (size_t k = 0; k < binding.size(); ++k) {
+    const MinimumJerkPath::Binding& b = binding[k];
+    std::string what = "nothing (a segment moving nothing)";
+    if (b.kind == MinimumJerkPath::Binding::Kind::kBound) {
+      what = limits.segment_bounds[k][static_cast<size_t>(b.index)].name;
+    } else if (b.kind != MinimumJerkPath::Binding::Kind::kMinDuration) {
+      const bool velocity = b.kind == MinimumJerkPath::Binding::Kind::kVelocity;
+      const int i = b.index, nq = model.nq();
+      what = i < 3 ? "CoM" : i < 6 ? "hip" : i < 6 + nq ? "joint" : "force";
+      what += velocity ? (i < 6 + nq ? " velocity" : " rate") : " acceleration";
+    }
+    plan.motion_bound_by[what] += timing.waypoint_times()[k + 1] - timing.waypoint_times()[k];
+  }
   for (size_t i = 0; i < plan.waypoints.size(); ++i) {
     PlanWaypoint& w = plan.waypoints[i];
     const Eigen::VectorXd& v = timing.velocities()[i];

@@ -27,6 +27,7 @@
 #pragma once
 
 #include <Eigen/Core>
+#include <string>
 #include <vector>
 
 namespace mc {
@@ -66,6 +67,7 @@ struct PathLimits {
     Of of = Of::kAcceleration;
     Eigen::MatrixXd rows;   // r x velocity_size()
     Eigen::VectorXd bound;  // r, > 0
+    std::string name;       // what it bounds, for reports
   };
   std::vector<std::vector<LinearBound>> segment_bounds;
 };
@@ -110,11 +112,19 @@ class MinimumJerkPath {
   // Per segment, the largest ratio of |velocity| to its limit and of sqrt(|acceleration| / its
   // limit) over the segment (sampled): 1 at a limit.
   std::vector<double> limit_ratios(const PathLimits& limits) const;
+  // Per segment, the limit with that largest ratio: what its duration is set by.
+  struct Binding {
+    enum class Kind { kVelocity, kAcceleration, kBound, kMinDuration };
+    Kind kind = Kind::kMinDuration;
+    int index = -1;  // the velocity coordinate, or the segment's bound (segment_bounds[k][index])
+  };
+  std::vector<Binding> binding_limits(const PathLimits& limits) const;
 
  private:
   MinimumJerkPath(PathLayout layout, const std::vector<Eigen::VectorXd>& points);
   // tau in [0, 1] of segment k; body_rates: rotation rates of phi (body axes), not world
   void sample_segment(size_t k, double tau, bool body_rates, PathSample& out) const;
+  double segment_ratio(const PathLimits& limits, size_t k, Binding* binding) const;
 
   PathLayout layout_;
   std::vector<Eigen::VectorXd> points_;

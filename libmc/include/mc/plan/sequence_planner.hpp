@@ -11,6 +11,7 @@
 #pragma once
 
 #include <functional>
+#include <map>
 #include <string>
 #include <vector>
 
@@ -131,6 +132,9 @@ struct SequencePlan {
   std::vector<TransitionStats> transitions;  // those accepted, in order, and the one that failed
   int backtracks = 0;                        // transitions planned anew after a later one failed
   double duration = 0;                       // [s] of the motion
+  // [s] of the motion per limit that sets its segments' durations ("joint velocity", "CoM
+  // acceleration", "force rate", "single-sole CoP shift", "touchdown speed", ...)
+  std::map<std::string, double> motion_bound_by;
 };
 
 // `start`: the robot's configuration, which must hold S_0's frames (it is refined by the IK).
