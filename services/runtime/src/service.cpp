@@ -147,6 +147,13 @@ void Service::listen() {
   listening_ = true;
   for (const auto& [channel, sub] : unheard_) listen_to(channel, sub);
   unheard_.clear();
+  // What LCM received while it set up its socket, before this heartbeat, is dropped unheard: a
+  // log shows it before the heartbeat (a robot model 1 ms before one was heard, and the replay,
+  // which does not feed it, waited on every input)
+  discarding_ = true;
+  for (int n = 0; n < kDiscardLimit && lcm_->handleTimeout(0) > 0; ++n) {
+  }
+  discarding_ = false;
   last_immediate_status_ = {};
   publish_status(true);
 }

@@ -178,8 +178,10 @@ class Service {
   Logger log_;
   std::unique_ptr<lcm::LCM> lcm_;
   std::vector<std::unique_ptr<Subscription>> subscriptions_;
-  std::vector<std::pair<std::string, Subscription*>> unheard_;               // subscribed before the first spin
-  bool listening_ = false;                                                   // the first spin has subscribed them
+  std::vector<std::pair<std::string, Subscription*>> unheard_;  // subscribed before the first spin
+  bool listening_ = false;                                      // the first spin has subscribed them
+  bool discarding_ = false;                                     // listen() drops what came before it
+  static constexpr int kDiscardLimit = 100000;
   std::map<std::string, std::vector<std::unique_ptr<Subscription>>> local_;  // handle()
   std::vector<std::shared_ptr<void>> latest_holders_;
   std::vector<Timer> timers_;
@@ -215,6 +217,7 @@ struct Service::TypedSubscription : Service::Subscription {
   TypedSubscription(Service* s, Handler<T> h, Check<T> c) : svc(s), handler(std::move(h)), check(std::move(c)) {}
 
   void on_raw(const void* data, size_t size, const Received& meta) override {
+    if (svc->discarding_) return;  // it came before the service listened
     std::string err;
     if (!mc::msg::wire_check(mc::msg::Tag<T>{}, data, size, err)) return svc->reject(meta.channel, "malformed: " + err);
     try {
