@@ -22,7 +22,7 @@ add_library(mc_qp src/qp/qp_solver.cpp)
 target_include_directories(mc_qp PUBLIC include)
 target_link_libraries(mc_qp PUBLIC Eigen3::Eigen)
 
-add_library(mc_force src/contact/contact_model.cpp src/force/force_distribution.cpp)
+add_library(mc_force src/contact/contact_model.cpp src/force/force_distribution.cpp src/force/centred_wrenches.cpp)
 target_include_directories(mc_force PUBLIC include)
 target_link_libraries(mc_force PUBLIC mc_model mc_qp)
 

@@ -64,8 +64,9 @@ set_tests_properties(tools.bench_parser PROPERTIES ENVIRONMENT "MC_ROOT=${PROJEC
 
 # libmc
 add_executable(test_libmc_model libmc/test_kinematics.cpp libmc/test_urdf_errors.cpp libmc/test_mesh_geometry.cpp libmc/test_force_distribution.cpp libmc/test_plausibility.cpp
-  libmc/test_contact_sequence.cpp libmc/test_min_jerk.cpp libmc/test_min_jerk_through.cpp)
-target_link_libraries(test_libmc_model PRIVATE mc_model mc_force mc_plan GTest::gtest_main)
+  libmc/test_contact_sequence.cpp libmc/test_min_jerk.cpp libmc/test_min_jerk_through.cpp
+  libmc/test_centred_wrenches.cpp)
+target_link_libraries(test_libmc_model PRIVATE mc_model mc_force mc_plan mc_control GTest::gtest_main)
 target_include_directories(test_libmc_model PRIVATE support)
 target_compile_definitions(test_libmc_model PRIVATE MC_CONFIG_DIR="${MC_CONFIG_DIR}")
 gtest_discover_tests(test_libmc_model DISCOVERY_MODE PRE_TEST)

@@ -2,6 +2,7 @@
 
 #include <Eigen/Cholesky>
 
+#include "mc/force/centred_wrenches.hpp"
 #include "mc/model/kinematics.hpp"
 
 namespace mc {
@@ -112,7 +113,9 @@ const BalanceOutput& BalanceController::compute(const Configuration& config, con
   }
   if (k) ws.force.set_contacts(model_, data_, ws.contacts);
   row = 0;
-  for (const auto& b : ref.balancing) {
+  const double weight = model_.total_mass * model_.gravity.norm();
+  for (size_t c = 0; c < ref.balancing.size(); ++c) {
+    const auto& b = ref.balancing[c];
     const int n = b.contact.dim();
     if (b.desired.size() == n) {
       ws.desired.segment(row, n) = b.desired;
@@ -120,6 +123,12 @@ const BalanceOutput& BalanceController::compute(const Configuration& config, con
       ws.desired.segment(row, n).setZero();
     }
     ws.weights.segment(row, n).setConstant(1.0 + gains_.ramp_weight * (1.0 - std::clamp(b.load_scale, 0.0, 1.0)));
+    if (n == 6 && gains_.cop_edge_force_share > 0) {  // moments weighed by the CoP they make at F^d's load
+      const double fz = std::max(ws.desired[row + 2], gains_.cop_min_normal_share * weight);
+      ws.weights.segment<3>(row + 3).array() *=
+          centred_moment_factors(ws.contacts[c], fz, gains_.cop_edge_force_share * weight, force_options_.torque_weight)
+              .array();
+    }
     row += n;
   }
   if (k) ws.force.scale_weights(ws.weights);

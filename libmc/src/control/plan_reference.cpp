@@ -4,6 +4,7 @@
 #include <set>
 #include <stdexcept>
 
+#include "mc/force/centred_wrenches.hpp"
 #include "mc/model/com_coordinates.hpp"
 #include "mc/model/kinematics.hpp"
 
@@ -33,13 +34,12 @@ PlanReference::PlanReference(const Model& model, SequencePlan plan, double conta
     forward_kinematics(model, d, end.config);
     com_jacobian(model, d);
     ForceDistribution force;
-    force.set_contacts(model, d, plan_.sequence.back());
-    const ForceDistributionResult& f = force.quasi_static();
+    std::vector<Eigen::VectorXd> wrenches = centred_quasi_static(force, model, d, plan_.sequence.back());
     double change = 0;
-    for (size_t c = 0; c < plan_.sequence.back().size(); ++c) change = std::max(change, f.wrenches[c].head<3>().norm());
+    for (const auto& F : wrenches) change = std::max(change, F.head<3>().norm());
     end.time += std::max(0.5, 1.875 * change / kLoadRate);
     end.phase = end.contact_set = last;
-    end.wrenches = f.wrenches;
+    end.wrenches = std::move(wrenches);
     plan_.waypoints.push_back(end);
   }
   std::set<std::string> names;

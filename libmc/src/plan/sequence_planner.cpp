@@ -7,6 +7,7 @@
 #include <map>
 #include <random>
 
+#include "mc/force/centred_wrenches.hpp"
 #include "mc/model/centroidal.hpp"
 #include "mc/model/kinematics.hpp"
 
@@ -14,6 +15,13 @@ namespace mc {
 namespace {
 
 using Clock = std::chrono::steady_clock;
+
+// F^d of a waypoint: its quasi-static wrenches with the soles' centres of pressure kept central
+// where the stance allows (centred_wrenches.hpp)
+std::vector<Eigen::VectorXd> plan_wrenches(ForceDistribution& force, const Model& model, const Data& data,
+                                           const ContactSet& holding) {
+  return centred_quasi_static(force, model, data, holding);
+}
 
 bool has(const ContactSet& s, const Contact& c) {
   return std::any_of(s.begin(), s.end(),
@@ -488,13 +496,12 @@ SequencePlan plan_all_transitions(const Model& model, CollisionChecker* checker,
         w.y = to_com_configuration(model, data, w.config);
       }
       com_jacobian(model, data);
-      force.set_contacts(model, data, holding);
-      const auto& fr = force.quasi_static();
+      const std::vector<Eigen::VectorXd> wrenches = plan_wrenches(force, model, data, holding);
       // wrenches in the order of the waypoint's set (a contact not holding carries none)
       for (const auto& c : sequence[static_cast<size_t>(w.contact_set)]) {
         Eigen::VectorXd F = Eigen::VectorXd::Zero(c.dim());
         for (size_t h = 0; h < holding.size(); ++h)
-          if (holding[h].label == c.label && holding[h].end_effector == c.end_effector) F = fr.wrenches[h];
+          if (holding[h].label == c.label && holding[h].end_effector == c.end_effector) F = wrenches[h];
         w.wrenches.push_back(F);
       }
       Eigen::VectorXd p = Eigen::VectorXd::Zero(3 + 4 + model.nq() + f_size);
@@ -503,7 +510,7 @@ SequencePlan plan_all_transitions(const Model& model, CollisionChecker* checker,
       p.segment<4>(3) << q.w(), q.x(), q.y(), q.z();
       p.segment(7, model.nq()) = w.y.q;
       for (size_t c = 0; c < holding.size(); ++c)
-        p.segment(7 + model.nq() + ee_offset[holding[c].end_effector], holding[c].dim()) = fr.wrenches[c];
+        p.segment(7 + model.nq() + ee_offset[holding[c].end_effector], holding[c].dim()) = wrenches[c];
       points.push_back(p);
       plan.waypoints.push_back(w);
     }
@@ -516,15 +523,13 @@ SequencePlan plan_all_transitions(const Model& model, CollisionChecker* checker,
     PlanWaypoint w = plan.waypoints.back();
     forward_kinematics(model, data, w.config);
     com_jacobian(model, data);
-    force.set_contacts(model, data, sequence[last_set]);
-    const auto& fr = force.quasi_static();
     w.phase = w.contact_set = static_cast<int>(last_set);
-    w.wrenches = fr.wrenches;
+    w.wrenches = plan_wrenches(force, model, data, sequence[last_set]);
     Eigen::VectorXd p = points.back();
     p.tail(f_size).setZero();
     for (size_t c = 0; c < sequence[last_set].size(); ++c)
       p.segment(7 + model.nq() + ee_offset[sequence[last_set][c].end_effector], sequence[last_set][c].dim()) =
-          fr.wrenches[c];
+          w.wrenches[c];
     points.push_back(p);
     plan.waypoints.push_back(w);
   }

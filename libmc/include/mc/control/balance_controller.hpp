@@ -50,6 +50,13 @@ struct BalanceGains {
   // scales mu~ of eq. (8): a sole on a few contact points resists far less torsion than its
   // area suggests, and a lightly loaded foot then spins about its normal
   double torsional_friction_scale = 0.25;
+  // Each sole's moments are weighed in (25) by the centre of pressure they make at its planned
+  // load (centred_wrenches.hpp): a moment putting it on its rectangle's edge costs as much as this
+  // share of m g in force. Without it the compliance wrench went where moments are cheapest, onto
+  // a sole carrying 40 N, whose centre of pressure sat on its corner while the sole spun about it.
+  // 0: every moment weighs torque_weight.
+  double cop_edge_force_share = 0.25;
+  double cop_min_normal_share = 0.02;  // the load in those weights at least this share of m g
 };
 
 // What the controller tracks at one instant (from a plan, or a fixed stance).
