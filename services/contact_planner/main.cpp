@@ -62,8 +62,8 @@ mc::rt::ConfigSchema schema() {
   s.add("stance.singular_joints", std::vector<std::string>{"l_knee", "r_knee"}, "joints kept off their zero");
   s.add("stance.cop_margin", std::vector<double>{0.05, 0.025},
         "[m] (x, y) stances keep each sole's centre of pressure this far inside it", 0.0);
-  s.add("stance.friction_scale", 0.85, "stances keep tangential forces within this share of the friction cone", 0.01,
-        1.0);
+  s.add("stance.friction_scale", mc::SequencePlanOptions{}.friction_scale,
+        "stances keep tangential forces within this share of the friction cone (its inscribed octagon)", 0.01, 1.0);
   s.add("stance.single_support_torque_scale", 0.8,
         "on one contact, stances and path nodes keep each joint's torque within this share of its limit (the rest is "
         "the controller's)",

@@ -3,6 +3,8 @@
 // of static equilibrium in hip coordinates.
 #include <gtest/gtest.h>
 
+#include <cmath>
+
 #include "mc/force/force_distribution.hpp"
 #include "mc/model/kinematics.hpp"
 #include "model_fixtures.hpp"
@@ -221,9 +223,30 @@ TEST(ForceDistribution, TheSingleContactTorqueScaleBindsOnOneSoleOnly) {
   EXPECT_EQ(scaled.quasi_static().status, ForceDistributionResult::Status::kExact);
 }
 
+TEST(ContactModel, TheOctagonOfEq7StaysInsideTheFrictionConeAndWithin8PercentOfIt) {
+  Contact c;
+  c.friction = 0.5;
+  ASSERT_EQ(c.friction_model, Contact::FrictionModel::kInscribedOctagon);  // the default
+  EXPECT_EQ(num_inequalities(c), 1 + 8 + 2 + 4);
+  const double fz = 100;
+  for (int k = 0; k < 720; ++k) {  // along every direction: the largest admitted tangential force
+    const double a = 2 * M_PI * k / 720.0;
+    double lo = 0, hi = 2 * c.friction * fz;
+    for (int it = 0; it < 60; ++it) {
+      const double mid = 0.5 * (lo + hi);
+      Eigen::VectorXd F(6);
+      F << mid * std::cos(a), mid * std::sin(a), fz, 0, 0, 0;
+      (contact_violation(c, F) <= 0 ? lo : hi) = mid;
+    }
+    EXPECT_LE(lo, c.friction * fz * (1 + 1e-9)) << "direction " << a;  // inside the cone
+    EXPECT_GE(lo, c.friction * fz * std::cos(M_PI / 8) * (1 - 1e-9)) << "direction " << a;
+  }
+}
+
 TEST(ContactModel, InequalitiesMatchEquations6To9) {
   Contact c;
   c.friction = 0.5, c.torsional_friction = 0.02, c.min_normal_force = 5;
+  c.friction_model = Contact::FrictionModel::kPyramid;  // (7) as the paper writes it
   Eigen::VectorXd F(6);
   F << 0, 0, 100, 0, 0, 0;
   EXPECT_LE(contact_violation(c, F), 0);
@@ -236,6 +259,8 @@ TEST(ContactModel, InequalitiesMatchEquations6To9) {
   F << 0, 0, 100, 0, -11, 0;  // (9): CoP x = 0.11 > 0.1
   EXPECT_NEAR(contact_violation(c, F), 1.0, 1e-12);
   EXPECT_NEAR(center_of_pressure(F).x(), 0.11, 1e-12);
+  F << 50, 50, 100, 0, 0, 0;  // the pyramid admits sqrt(2) mu f_z along a diagonal
+  EXPECT_LE(contact_violation(c, F), 0);
   Contact hand;
   hand.type = Contact::Type::kBilateral;
   EXPECT_EQ(num_inequalities(hand), 0);

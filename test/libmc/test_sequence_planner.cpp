@@ -63,7 +63,7 @@ TEST(SequencePlanner, PaperStairsWithTheHandrail) {
 }
 
 // A plan that ends on a contact attaching loads the final set itself, at the last stance and
-// within the planning margins (CoP 5 x 2.5 cm inside the sole, 0.85 of the cone), rather than
+// within the planning margins (CoP 5 x 2.5 cm inside the sole, friction_scale of the cone), rather than
 // leaving the controller to spread the load over the full soles: a sole just placed took its
 // share at its edge and slid.
 TEST(SequencePlanner, TheFinalSetIsLoadedWithinThePlanningMargins) {

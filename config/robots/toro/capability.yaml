@@ -7,7 +7,8 @@ max_restarts: 1                    # of the stance IK from a standing start (non
 # A sole's contact as contact_planner plans its stances (config/services/contact_planner.yaml),
 # so that a step of the map is one the planner can take: the 0.2 x 0.1 m sole inside
 # stance.cop_margin (0.05, 0.025), friction 0.7 (perceived surfaces) x feet.friction_margin
-# 0.875 x stance.friction_scale 0.85, torsion 0.02 x stance.torsion_scale 0.25, and on one sole
+# 0.875 x 0.85 (0.52, below the planner's stance.friction_scale 0.92 of the cone's inscribed
+# octagon: 0.56), torsion 0.02 x stance.torsion_scale 0.25, and on one sole
 # the joints within stance.single_support_torque_scale of their limits. A map validated with
 # the controller's full sole admitted touchdowns the planner then refused ("joint limits
 # violated", "not quasi-statically stable" on the stepping stones).

@@ -1,5 +1,6 @@
 #include "mc/contact/contact_model.hpp"
 
+#include <cmath>
 #include <limits>
 
 namespace mc {
@@ -7,7 +8,8 @@ namespace mc {
 int num_inequalities(const Contact& c) {
   const auto& e = c.enabled;
   if (c.type == Contact::Type::kBilateral) return (e.max_force && c.max_force > 0) ? 6 : 0;
-  return (e.min_normal_force ? 1 : 0) + (e.friction ? 4 : 0) + (e.torsional_friction ? 2 : 0) +
+  const int friction_rows = c.friction_model == Contact::FrictionModel::kPyramid ? 4 : 8;
+  return (e.min_normal_force ? 1 : 0) + (e.friction ? friction_rows : 0) + (e.torsional_friction ? 2 : 0) +
          (e.center_of_pressure ? 4 : 0);
 }
 
@@ -26,11 +28,18 @@ void contact_inequalities(const Contact& c, Eigen::Ref<Eigen::MatrixXd> C, Eigen
     return;
   }
   enum { fx, fy, fz, tx, ty, tz };
-  if (e.min_normal_force) C(r, fz) = -1, d[r++] = -c.min_normal_force;  // (6)
-  if (e.friction) {                                                     // (7)
+  if (e.min_normal_force) C(r, fz) = -1, d[r++] = -c.min_normal_force;       // (6)
+  if (e.friction && c.friction_model == Contact::FrictionModel::kPyramid) {  // (7)
     for (int k : {fx, fy}) {
       C(r, k) = 1, C(r++, fz) = -c.friction;
       C(r, k) = -1, C(r++, fz) = -c.friction;
+    }
+  } else if (e.friction) {  // (7) as the octagon inscribed in the cone: n . f_t <= mu cos(pi/8) f_z
+    const double facet = c.friction * std::cos(M_PI / 8);
+    const double s = std::sqrt(0.5);
+    for (const auto& n : {std::pair<double, double>{1, 0}, {0, 1}, {s, s}, {s, -s}}) {
+      C(r, fx) = n.first, C(r, fy) = n.second, C(r++, fz) = -facet;
+      C(r, fx) = -n.first, C(r, fy) = -n.second, C(r++, fz) = -facet;
     }
   }
   if (e.torsional_friction) {  // (8)

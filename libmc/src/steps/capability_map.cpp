@@ -52,12 +52,14 @@ std::string CapabilityOptions::key(const std::string& model_hash, const Capabili
     << g.x_min << " " << g.x_max << " " << g.y_min << " " << g.y_max << " " << g.z_min << " " << g.z_max << " "
     << g.headings << " " << g.heading_span << "|" << sole_contact.friction << " " << sole_contact.torsional_friction
     << " " << sole_contact.min_normal_force << " " << sole_contact.rect_min.transpose() << " "
-    << sole_contact.rect_max.transpose() << "|" << stance.collision_distance << " " << stance.joint_limit_margin << " "
-    << stance.singularity_margin << " " << stance.position_tolerance << " " << stance.stability_tolerance << " "
-    << stance.max_iterations << " " << stance.max_restarts << " " << stance.seed;
+    << sole_contact.rect_max.transpose() << " " << static_cast<int>(sole_contact.friction_model) << "|"
+    << stance.collision_distance << " " << stance.joint_limit_margin << " " << stance.singularity_margin << " "
+    << stance.position_tolerance << " " << stance.stability_tolerance << " " << stance.max_iterations << " "
+    << stance.max_restarts << " " << stance.seed;
   s << "|" << stance.force.single_contact_torque_scale;
-  s << "|touchdown-lines-along-x-warm-1";  // how the build searches (CapabilityValidator::validate,
-                                           // build_capability_map)
+  s << "|touchdown-lines-along-x-warm-1|union-loaded";  // how the build searches and the stance IK
+                                                        // checks a shared stance (CapabilityValidator::validate,
+                                                        // build_capability_map)
   for (const auto& j : stance.singular_joints) s << " " << j;
   for (auto l : stance.levels) s << " " << static_cast<int>(l);
   uint64_t h = 1469598103934665603ull;

@@ -4,7 +4,8 @@
 // Unilateral contacts (feet) have a rectangular area and the wrench F = (f_x, f_y, f_z,
 // tau_x, tau_y, tau_z) about the contact frame origin:
 //   (6) f_z >= f_min                          minimum normal force
-//   (7) |f_x|, |f_y| <= mu f_z                friction pyramid
+//   (7) |f_x|, |f_y| <= mu f_z                friction pyramid (the paper's; by default here the
+//                                             octagon inscribed in the cone, see FrictionModel)
 //   (8) |tau_z| <= mu~ f_z                    torsional friction
 //   (9) p_x = -tau_y / f_z in [x_min, x_max]  centre of pressure inside the rectangle
 //       p_y =  tau_x / f_z in [y_min, y_max]
@@ -35,6 +36,13 @@ struct Contact {
   Eigen::Vector2d rect_min = {-0.1, -0.05};  // CoP bounds (x, y) [m] in the contact frame, eq. (9)
   Eigen::Vector2d rect_max = {0.1, 0.05};
   double max_force = 0.0;  // bilateral: bound on |f_x|, |f_y|, |f_z| [N]; 0 = none
+  // (7) as the paper writes it, the pyramid |f_x|, |f_y| <= mu f_z (4 rows), admits sqrt(2) mu f_z
+  // of tangential force along the sole's diagonals: a sole on a generated ramp was asked for 0.69
+  // f_z at mu = 0.61 and slid on a 0.7 surface. The octagon inscribed in the cone |f_t| <= mu f_z
+  // (8 rows: facets at mu cos(pi/8) f_z along the axes and the diagonals) never exceeds it and
+  // gives up at most 7.6 % of it.
+  enum class FrictionModel { kPyramid, kInscribedOctagon };
+  FrictionModel friction_model = FrictionModel::kInscribedOctagon;
 
   struct Enabled {
     bool min_normal_force = true;    // (6)

@@ -59,8 +59,10 @@ struct SequencePlanOptions {
   // more made it shift the centre of pressure to the sole's edge to find the missing yaw moment.
   double torsion_scale = 0.25;
   // ... and their tangential forces within this share of the friction cone (7): a stance at the
-  // cone's edge left the controller no room for its compliance forces, and the sole crept.
-  double friction_scale = 0.85;
+  // cone's edge left the controller no room for its compliance forces, and the sole crept. With
+  // (7) as the inscribed octagon (Contact::FrictionModel) that is 0.85 to 0.92 of mu f_z by
+  // direction; the paper's pyramid at 0.85 had admitted up to 1.2 of it along the diagonals.
+  double friction_scale = 0.92;
   // ... and, where a single contact holds the robot, each joint's torque within this share of its
   // limit (17), at every stance and path node. On one sole eq. (26) fixes the contact wrench, so
   // a joint the plan loads to its limit leaves the controller no torque for its compliance
