@@ -41,7 +41,7 @@ const char* to_string(StanceResult::Status s) {
 
 StanceSolver::StanceSolver(const Model& model, StanceOptions options)
     : model_(model), options_(std::move(options)), data_(model), rng_(options_.seed) {
-  force_.options = options_.force;
+  force_.options = loaded_force_.options = options_.force;
   for (const auto& j : options_.singular_joints) singular_.push_back(model.joint(j));
   if (options_.level_gains.size() != options_.levels.size())
     throw std::invalid_argument("StanceOptions: one gain per level");
@@ -88,11 +88,17 @@ double StanceSolver::contact_errors(const std::vector<Contact>& contacts, Vector
 double StanceSolver::stability(const std::vector<Contact>& contacts, const ComConfiguration& y) {
   (void)contacts;
   evaluate(y);
-  force_.set_contacts(model_, data_, support_);
-  const ForceDistributionResult& r = force_.quasi_static();
-  if (r.status == ForceDistributionResult::Status::kExact) return 0.0;
-  if (r.status == ForceDistributionResult::Status::kResidual) return r.e_qp;
-  return model_.total_mass * 9.81;  // no admissible wrench at all: as bad as unsupported
+  auto e_qp = [&](ForceDistribution& force, const std::vector<Contact>& set) {
+    force.set_contacts(model_, data_, set);
+    const ForceDistributionResult& r = force.quasi_static();
+    if (r.status == ForceDistributionResult::Status::kExact) return 0.0;
+    if (r.status == ForceDistributionResult::Status::kResidual) return r.e_qp;
+    return model_.total_mass * 9.81;  // no admissible wrench at all: as bad as unsupported
+  };
+  const double held = e_qp(force_, support_);
+  // ... and, once the support holds it, the whole set with every contact carrying its minimum
+  // load (6): the paths on either side of a shared stance hold it with all their contacts
+  return held > 0 || loaded_.empty() ? held : e_qp(loaded_force_, loaded_);
 }
 
 // The finite-difference gradient of e_qp (the paper's choice for this constraint) along the
@@ -345,6 +351,8 @@ double StanceSolver::merit(const std::vector<Contact>& contacts, const ComConfig
 StanceResult StanceSolver::solve(const std::vector<Contact>& contacts, const ComConfiguration& initial,
                                  const ComConfiguration* reference, const std::vector<Contact>* support) {
   support_ = support ? *support : contacts;
+  loaded_.clear();
+  if (support && support->size() < contacts.size()) loaded_ = contacts;
   frames_.clear();
   for (const auto& c : contacts) frames_.push_back(model_.frame(c.end_effector));
   if (collision_) {  // feet touch their supports, hands their rails

@@ -98,7 +98,12 @@ class StanceSolver {
   // A stance for `contacts` starting from `initial` (and attracted to `reference` when given,
   // the previous stance of a sequence). `support`, when given, is the contact set that must
   // hold the robot (stability); by default `contacts` itself. A configuration shared by two
-  // consecutive sets (Sec. V-D) has the union's frames and the intersection's support.
+  // consecutive sets (Sec. V-D) has the union's frames and the intersection's support. With a
+  // smaller support, `contacts` must hold the stance too with every contact carrying at least its
+  // f_z^min (6): the shared stance ends the path held by one set and starts the path held by the
+  // other, and CBiRRT checks both endpoints with every contact of their set (a stance held by
+  // one sole with the other set down on a 13.6 degree ramp was not held once that sole had to
+  // carry its 10 N: "path: start is invalid").
   StanceResult solve(const std::vector<Contact>& contacts, const ComConfiguration& initial,
                      const ComConfiguration* reference = nullptr, const std::vector<Contact>* support = nullptr);
 
@@ -134,13 +139,14 @@ class StanceSolver {
   const Model& model_;
   StanceOptions options_;
   Data data_;
-  ForceDistribution force_, robust_force_;
+  ForceDistribution force_, robust_force_, loaded_force_;
   qp::Solver step_qp_;
   std::vector<int> frames_;
   std::vector<int> singular_;
   std::mt19937_64 rng_;
   CollisionChecker* collision_ = nullptr;
   std::vector<Contact> support_, robust_support_;
+  std::vector<Contact> loaded_;  // the whole set, when the support is smaller (solve())
 };
 
 }  // namespace mc
