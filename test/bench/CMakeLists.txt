@@ -41,7 +41,7 @@ target_compile_definitions(bench_cbirrt PRIVATE MC_CONFIG_DIR="${MC_CONFIG_DIR}"
 mc_benchmark(lines $<TARGET_FILE:bench_cbirrt>)
 
 add_executable(bench_plan bench_plan.cpp)
-target_link_libraries(bench_plan PRIVATE mc_plan mc_sim)
+target_link_libraries(bench_plan PRIVATE mc_plan mc_control mc_sim)
 target_include_directories(bench_plan PRIVATE ${PROJECT_SOURCE_DIR}/test/support ${PROJECT_SOURCE_DIR}/test/libmc)
 target_compile_definitions(bench_plan PRIVATE MC_CONFIG_DIR="${MC_CONFIG_DIR}")
 mc_benchmark(lines $<TARGET_FILE:bench_plan>)

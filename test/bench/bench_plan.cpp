@@ -1,14 +1,17 @@
 // Whole multi-contact plans (Sec. V-D) for the paper's three 0.05 m steps with the handrail and
 // for building stairs with 0.15 m risers, over 20 seeds each. BENCH: mean and worst planning
 // time, success rate, the motion's duration (median over the seeds; for seed 1 also the same path
-// at rest at every node, and the seconds of motion each limit sets: motion_bound_by_<limit>).
+// at rest at every node, the seconds of motion each limit sets: motion_bound_by_<limit>, and
+// take_over: what the controller spends on its thread to take the plan over).
 #include <algorithm>
 #include <cctype>
+#include <chrono>
 #include <cstdio>
 #include <cstdlib>
 #include <string>
 
 #include "bench_stats.hpp"
+#include "mc/control/supervisor.hpp"
 #include "mc/plan/sequence_planner.hpp"
 #include "model_fixtures.hpp"
 #include "scene.hpp"
@@ -43,6 +46,19 @@ void run(const char* name, const std::string& scene, const mc::ContactSequence& 
         std::printf("BENCH plan_%s_motion_through_nodes %.1f s\n", name, plan.duration);
         std::printf("BENCH plan_%s_motion_at_rest_every_node %.1f s\n", name, stops.duration);
         std::printf("BENCH plan_%s_motion_speedup %.2f x\n", name, stops.duration / plan.duration);
+      }
+      // what whole_body_ctrl spends, on its control thread, to take the plan over (its reference,
+      // the blend from the current posture, the controller's workspace for every shape)
+      mc::Supervisor supervisor(m, mc::SupervisorConfig{});
+      supervisor.tick(0.0, plan.waypoints.front().config, Eigen::VectorXd::Zero(m.nv()));
+      const auto t0 = std::chrono::steady_clock::now();
+      const std::string refused = supervisor.follow(plan, 1);
+      const double take_over = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+      if (refused.empty()) {
+        std::printf("BENCH plan_%s_take_over %.1f ms\n", name, 1e3 * take_over);
+        std::printf("BENCH plan_%s_waypoints %zu 1\n", name, plan.waypoints.size());
+      } else {
+        std::fprintf(stderr, "%s: the controller refused the plan: %s\n", name, refused.c_str());
       }
       for (const auto& [limit, seconds] : plan.motion_bound_by) {  // what sets the duration
         std::string key = limit;

@@ -42,8 +42,9 @@ BalanceController::Workspace& BalanceController::workspace(const BalanceReferenc
 }
 
 void BalanceController::prepare(const BalanceReference& ref) {
+  const size_t known = workspaces_.size();
   Workspace& w = workspace(ref);
-  if (w.k == 0) return;
+  if (w.k == 0 || workspaces_.size() == known) return;  // a shape met before is ready
   // the force distribution sizes its QP on the first contacts it is given: give it these
   for (size_t c = 0; c < ref.balancing.size(); ++c) w.contacts[c] = ref.balancing[c].contact;
   forward_kinematics(model_, data_, Configuration::neutral(model_));

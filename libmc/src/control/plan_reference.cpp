@@ -25,6 +25,7 @@ const Eigen::VectorXd* wrench_at(const SequencePlan& plan, const PlanWaypoint& w
 PlanReference::PlanReference(const Model& model, SequencePlan plan, double contact_hold)
     : model_(model), plan_(std::move(plan)), contact_hold_(contact_hold) {
   if (plan_.waypoints.empty()) throw std::invalid_argument("a plan without waypoints");
+  if (plan_.sequence.empty()) throw std::invalid_argument("a plan without contact sets");
   // The planner's last waypoint is the stance shared with the final set, still held by the set
   // before it: load the final set from there (a last segment at rest, its wrenches quasi-static).
   const int last = static_cast<int>(plan_.sequence.size()) - 1;
@@ -73,18 +74,28 @@ PlanReference::PlanReference(const Model& model, SequencePlan plan, double conta
     v.segment<3>(3) = w.y.base_rotation.transpose() * w.hip_angular_velocity;  // body axes
     if (w.joint_velocity.size() == model.nq()) v.tail(model.nq()) = w.joint_velocity;
     y.push_back(p), y_rate.push_back(v), times.push_back(w.time);
-    // the end effectors' twists of that motion: J nu, nu the hip velocity of (xdot_c, w_b, qdot)
+    // the end effectors' twists of that motion: J nu, nu the hip velocity of (xdot_c, w_b, qdot);
+    // zero at rest and for the end effectors holding the waypoint's contacts (they do not move)
     forward_kinematics(model, data, w.config);
-    com_jacobian(model, data);
-    Eigen::VectorXd nu_c(model.nv());
-    nu_c << w.com_velocity, w.hip_angular_velocity, v.tail(model.nq());
-    const Eigen::VectorXd nu = hip_velocity(data, nu_c);
-    Eigen::VectorXd pose(7 * end_effectors_.size()), twist(6 * end_effectors_.size());
+    const bool moving = !v.isZero(0.0);
+    Eigen::VectorXd nu;
+    if (moving) {
+      com_jacobian(model, data);
+      Eigen::VectorXd nu_c(model.nv());
+      nu_c << w.com_velocity, w.hip_angular_velocity, v.tail(model.nq());
+      nu = hip_velocity(data, nu_c);
+    }
+    const ContactSet& holding = plan_.sequence[static_cast<size_t>(
+        std::clamp<int>(w.contact_set, 0, static_cast<int>(plan_.sequence.size()) - 1))];
+    Eigen::VectorXd pose(7 * end_effectors_.size()), twist = Eigen::VectorXd::Zero(6 * end_effectors_.size());
     for (size_t e = 0; e < end_effectors_.size(); ++e) {
       const int frame = model.frame(end_effectors_[e]);
       const Pose f = frame_pose(model, data, frame);
       const Eigen::Quaterniond r(f.R);
       pose.segment<7>(static_cast<Eigen::Index>(7 * e)) << f.p, r.w(), r.x(), r.y(), r.z();
+      if (!moving || std::any_of(holding.begin(), holding.end(),
+                                 [&](const Contact& c) { return c.end_effector == end_effectors_[e]; }))
+        continue;
       frame_jacobian(model, data, frame, Reference::kWorldAligned, J);
       const Vec6 t = J * nu;
       twist.segment<6>(static_cast<Eigen::Index>(6 * e)) << t.head<3>(), f.R.transpose() * t.tail<3>();  // body

@@ -117,7 +117,7 @@ void Supervisor::take_over(const SequencePlan& plan, int64_t id, const std::stri
   residual_since_ = -1;
   // the controller's workspace for every shape of reference the plan will give it, now rather
   // than at a tick: at each waypoint and half-way to the next (load ramps)
-  PlanReference ahead(model_, follower_->reference().plan());
+  PlanReference ahead = follower_->reference();  // a copy to sample: its paths are shared, not rebuilt
   const auto& waypoints = ahead.plan().waypoints;
   for (size_t i = 0; i < waypoints.size(); ++i) {
     controller_.prepare(ahead.sample(waypoints[i].time).reference);
