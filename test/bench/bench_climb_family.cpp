@@ -88,6 +88,10 @@ int main(int argc, char** argv) {
         if (only_seed && seed != only_seed) continue;
         const mc::TerrainCase t = mc::make_terrain(family, static_cast<uint64_t>(seed), bench.ranges);
         const std::string what = family + " seed " + std::to_string(seed) + " (" + t.description + ")";
+        if (const std::string why = mc::testing::trivial_case(t); !why.empty()) {  // it would measure nothing
+          std::fprintf(stderr, "bench_climb_family: %s: %s\n", what.c_str(), why.c_str());
+          return 1;
+        }
         const mc::FootstepPlan steps = mc::testing::case_footsteps(bench.search, bench.params, t);
         if (steps.status != mc::FootstepStatus::kOk) {
           std::printf("NOT PLANNED %s: footsteps: %s\n", what.c_str(), steps.message.c_str());

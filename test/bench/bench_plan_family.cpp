@@ -63,9 +63,8 @@ int main(int argc, char** argv) {
         if (only_seed && seed != only_seed) continue;
         ++tried;
         const mc::TerrainCase t = mc::make_terrain(family, static_cast<uint64_t>(seed), bench.ranges);
-        const mc::Vec3 mid = 0.5 * (t.start_left.p + t.start_right.p);
-        if ((t.goal.p - mid).norm() < 1.0) {  // a start at its goal measures nothing
-          std::fprintf(stderr, "bench_plan_family: %s seed %d starts within 1 m of its goal\n", family.c_str(), seed);
+        if (const std::string why = mc::testing::trivial_case(t); !why.empty()) {  // it would measure nothing
+          std::fprintf(stderr, "bench_plan_family: %s seed %d: %s\n", family.c_str(), seed, why.c_str());
           return 1;
         }
         const auto t0 = std::chrono::steady_clock::now();

@@ -34,4 +34,11 @@ inline int env_int(const char* name, int fallback) {
   return v ? std::atoi(v) : fallback;
 }
 
+// Why a generated case measures nothing (its start within 1 m of its goal), or "".
+inline std::string trivial_case(const TerrainCase& t) {
+  const Vec3 mid = 0.5 * (t.start_left.p + t.start_right.p);
+  if ((t.goal.p - mid).norm() < 1.0) return "its start is within 1 m of its goal";
+  return "";
+}
+
 }  // namespace mc::testing

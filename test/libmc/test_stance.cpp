@@ -183,6 +183,29 @@ TEST(Stance, OneFootAndTheRail) {
   validate(m, contacts, r);
 }
 
+// A stance shared by two sets (Sec. V-D), [R1] -> [L2,R1] with L2 on a 14 degree ramp: held by
+// its support R1 alone, and by L2 and R1 together with each carrying at least f_z^min (6), since
+// the path after it holds it with both.
+TEST(Stance, ASharedStanceIsHeldByItsSupportAndByItsWholeSetLoaded) {
+  const Model& m = toro();
+  for (const double slope : {0.0, 0.12, 0.24}) {
+    StanceSolver solver(m, toro_options());
+    Contact up = foot("l_sole", "L2", Vec3(0.25, 0.095, 0.04));
+    up.pose.R = Eigen::AngleAxisd(-slope, Vec3::UnitY()).toRotationMatrix();  // toes up the ramp
+    const std::vector<Contact> both = {up, foot("r_sole", "R1", Vec3(0.03, -0.095, 0))};
+    const std::vector<Contact> support = {both[1]};
+    const StanceResult r = solver.solve(both, standing_start(m), nullptr, &support);
+    ASSERT_TRUE(r.ok()) << "slope " << slope << ": " << r.message;
+    validate(m, both, r);  // frames, limits, and held by both with f_z >= f_z^min
+    Data d(m);
+    from_com_configuration(m, d, r.y);
+    com_jacobian(m, d);
+    ForceDistribution alone;
+    alone.set_contacts(m, d, support);
+    EXPECT_TRUE(alone.quasi_static().feasible()) << "slope " << slope << ": not held by R1 alone";
+  }
+}
+
 TEST(Stance, UnreachableAndUnstableRequestsFailWithTheReason) {
   const Model& m = toro();
   StanceOptions o = toro_options();
