@@ -45,12 +45,12 @@ void add_gains(mc::rt::ConfigSchema& s) {
   s.add("gains.ramp_weight", g.ramp_weight, "w_ramp of a contact being loaded or unloaded", 0.0);
   s.add("gains.cop_margin", to_vector(g.cop_margin), "[m] the centre of pressure kept this far inside a sole (x, y)");
   s.add("gains.torsional_friction_scale", g.torsional_friction_scale, "scales mu~ of eq. (8)", 0.0, 1.0);
-  s.add("gains.cop_edge_force_share", g.cop_edge_force_share,
+  s.add("gains.cop_edge_force_share", g.cop_weights.edge_force_share,
         "a sole's moment putting its CoP on its edge at its planned load weighs as much as this share of m g in "
         "force (0: every moment alike)",
         0.0, 10.0);
-  s.add("gains.cop_min_normal_share", g.cop_min_normal_share, "... with the load at least this share of m g", 1e-4,
-        1.0);
+  s.add("gains.cop_min_normal_share", g.cop_weights.min_normal_share, "... with the load at least this share of m g",
+        1e-4, 1.0);
 }
 
 mc::BalanceGains read_gains(const mc::rt::Config& cfg) {
@@ -72,8 +72,8 @@ mc::BalanceGains read_gains(const mc::rt::Config& cfg) {
   g.ramp_weight = cfg.get<double>("gains.ramp_weight");
   g.cop_margin = vec("gains.cop_margin", 2);
   g.torsional_friction_scale = cfg.get<double>("gains.torsional_friction_scale");
-  g.cop_edge_force_share = cfg.get<double>("gains.cop_edge_force_share");
-  g.cop_min_normal_share = cfg.get<double>("gains.cop_min_normal_share");
+  g.cop_weights.edge_force_share = cfg.get<double>("gains.cop_edge_force_share");
+  g.cop_weights.min_normal_share = cfg.get<double>("gains.cop_min_normal_share");
   return g;
 }
 

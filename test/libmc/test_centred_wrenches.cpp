@@ -119,7 +119,7 @@ TEST(CentredWrenches, TheControllerWeighsASolesMomentsByItsPlannedLoad) {
       const std::vector<Eigen::VectorXd> planned = centred_quasi_static(fd, s.m, s.d, soles);
       ASSERT_LT(planned[0][2], 0.1 * s.weight());  // the left sole is the light one
       BalanceGains g;
-      if (!weighed) g.cop_edge_force_share = 0;
+      if (!weighed) g.cop_weights.edge_force_share = 0;
       BalanceController controller(s.m, g);
       const ComConfiguration y = to_com_configuration(s.m, s.d, s.c);
       BalanceReference ref;

@@ -2,7 +2,6 @@
 
 #include <Eigen/Cholesky>
 
-#include "mc/force/centred_wrenches.hpp"
 #include "mc/model/kinematics.hpp"
 
 namespace mc {
@@ -124,10 +123,11 @@ const BalanceOutput& BalanceController::compute(const Configuration& config, con
       ws.desired.segment(row, n).setZero();
     }
     ws.weights.segment(row, n).setConstant(1.0 + gains_.ramp_weight * (1.0 - std::clamp(b.load_scale, 0.0, 1.0)));
-    if (n == 6 && gains_.cop_edge_force_share > 0) {  // moments weighed by the CoP they make at F^d's load
-      const double fz = std::max(ws.desired[row + 2], gains_.cop_min_normal_share * weight);
+    const CentredWrenchOptions& cop = gains_.cop_weights;
+    if (n == 6 && cop.edge_force_share > 0) {  // moments weighed by the CoP they make at F^d's load
+      const double fz = std::max(ws.desired[row + 2], cop.min_normal_share * weight);
       ws.weights.segment<3>(row + 3).array() *=
-          centred_moment_factors(ws.contacts[c], fz, gains_.cop_edge_force_share * weight, force_options_.torque_weight)
+          centred_moment_factors(ws.contacts[c], fz, cop.edge_force_share * weight, force_options_.torque_weight)
               .array();
     }
     row += n;

@@ -16,13 +16,6 @@ namespace {
 
 using Clock = std::chrono::steady_clock;
 
-// F^d of a waypoint: its quasi-static wrenches with the soles' centres of pressure kept central
-// where the stance allows (centred_wrenches.hpp)
-std::vector<Eigen::VectorXd> plan_wrenches(ForceDistribution& force, const Model& model, const Data& data,
-                                           const ContactSet& holding) {
-  return centred_quasi_static(force, model, data, holding);
-}
-
 bool has(const ContactSet& s, const Contact& c) {
   return std::any_of(s.begin(), s.end(),
                      [&](const Contact& x) { return x.end_effector == c.end_effector && x.label == c.label; });
@@ -496,7 +489,8 @@ SequencePlan plan_all_transitions(const Model& model, CollisionChecker* checker,
         w.y = to_com_configuration(model, data, w.config);
       }
       com_jacobian(model, data);
-      const std::vector<Eigen::VectorXd> wrenches = plan_wrenches(force, model, data, holding);
+      // F^d with the soles' centres of pressure kept central where the stance allows
+      const std::vector<Eigen::VectorXd> wrenches = centred_quasi_static(force, model, data, holding);
       // wrenches in the order of the waypoint's set (a contact not holding carries none)
       for (const auto& c : sequence[static_cast<size_t>(w.contact_set)]) {
         Eigen::VectorXd F = Eigen::VectorXd::Zero(c.dim());
@@ -524,7 +518,7 @@ SequencePlan plan_all_transitions(const Model& model, CollisionChecker* checker,
     forward_kinematics(model, data, w.config);
     com_jacobian(model, data);
     w.phase = w.contact_set = static_cast<int>(last_set);
-    w.wrenches = plan_wrenches(force, model, data, sequence[last_set]);
+    w.wrenches = centred_quasi_static(force, model, data, sequence[last_set]);
     Eigen::VectorXd p = points.back();
     p.tail(f_size).setZero();
     for (size_t c = 0; c < sequence[last_set].size(); ++c)

@@ -25,6 +25,7 @@
 #include <string>
 #include <vector>
 
+#include "mc/force/centred_wrenches.hpp"
 #include "mc/force/force_distribution.hpp"
 #include "mc/model/com_coordinates.hpp"
 
@@ -51,12 +52,11 @@ struct BalanceGains {
   // area suggests, and a lightly loaded foot then spins about its normal
   double torsional_friction_scale = 0.25;
   // Each sole's moments are weighed in (25) by the centre of pressure they make at its planned
-  // load (centred_wrenches.hpp): a moment putting it on its rectangle's edge costs as much as this
-  // share of m g in force. Without it the compliance wrench went where moments are cheapest, onto
+  // load (centred_wrenches.hpp): a moment putting it on its rectangle's edge costs as much as
+  // edge_force_share of m g in force. Without it the compliance wrench went where moments are cheapest, onto
   // a sole carrying 40 N, whose centre of pressure sat on its corner while the sole spun about it.
-  // 0: every moment weighs torque_weight.
-  double cop_edge_force_share = 0.25;
-  double cop_min_normal_share = 0.02;  // the load in those weights at least this share of m g
+  // edge_force_share 0: every moment weighs torque_weight.
+  CentredWrenchOptions cop_weights;
 };
 
 // What the controller tracks at one instant (from a plan, or a fixed stance).
